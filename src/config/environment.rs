@@ -1,0 +1,1 @@
+//! OWNER: environment (issue 3): wind, wave and current configuration.

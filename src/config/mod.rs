@@ -1,0 +1,11 @@
+//! YAML -> validated typed structs. Errors name the file, the line, the key path and
+//! what was expected. File reading happens here, never in `model`.
+
+pub mod environment;
+pub mod error;
+pub mod rao_files;
+pub mod ros;
+pub mod scenario;
+pub mod vessel;
+
+pub use error::ConfigError;

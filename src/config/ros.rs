@@ -1,0 +1,1 @@
+//! OWNER: ROS node (issue 4): the scenario's ros section.

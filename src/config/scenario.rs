@@ -1,0 +1,1 @@
+//! OWNER: dynamics core (issue 2): the scenario file (simulation, vessel, initial state, environment, ros, timeline).

@@ -1,0 +1,1 @@
+//! OWNER: dynamics core (issue 2): vessel files.

@@ -1,0 +1,4 @@
+//! The thin I/O layer over the model: ROS 2 node, headless batch runs.
+
+pub mod batch;
+pub mod ros;

@@ -1,0 +1,1 @@
+//! OWNER: ROS node (issue 4).

@@ -29,7 +29,10 @@ impl Rng {
             splitmix64(&mut x),
             splitmix64(&mut x),
         ];
-        Self { s, spare_normal: None }
+        Self {
+            s,
+            spare_normal: None,
+        }
     }
 
     /// An independent generator derived from `seed` for the named source.

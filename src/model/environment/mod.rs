@@ -4,6 +4,10 @@
 //! simulator calls `Environment::sample(time_s, eta, nu)` and holds the sample over
 //! the step (RK4 stages see the same loads and the same NED current).
 
+pub mod rao;
+pub mod wave_loads;
+pub mod waves;
+
 use super::{Vector3, Vector6};
 
 /// The environment at the craft for one step. Loads in BODY at CO, SI.

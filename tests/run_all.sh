@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The whole test suite, on a fresh machine: installs what the tests need (a venv with the
+# cyclonedds and rosbags peers), builds once in release, runs the Rust tests, then the DDS
+# integration tests inside a private network namespace with only loopback.
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$repo"
+
+venv="${VESSEL_SIM_VENV:-$repo/.venv}"
+if [ ! -x "$venv/bin/python" ]; then
+  python3 -m venv "$venv"
+fi
+"$venv/bin/pip" install -q -r tests/requirements.txt
+
+cargo build --release --locked
+cargo test --release --locked
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "run_all.sh: the DDS tests need root for 'unshare -n' (a private network namespace)" >&2
+  exit 1
+fi
+# Everything DDS runs in a namespace that has only loopback: nothing reaches a real network.
+unshare -n bash -c '
+  set -e
+  ip link set lo up
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+  exec "$0" -m pytest -q -p no:cacheprovider tests/py "${@:1}"
+' "$venv/bin/python" "$@"

@@ -49,6 +49,69 @@ impl ConfigError {
     }
 }
 
+/// Deserialize `T` from YAML `text`; errors name `origin`, the line, the key path
+/// (`serde_path_to_error`) and what serde expected.
+pub fn parse_yaml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    origin: &str,
+) -> Result<T, ConfigError> {
+    let de = serde_yaml::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = clean_path(&e.path().to_string());
+        let inner = e.into_inner();
+        let line = inner
+            .location()
+            .map(|l| l.line())
+            .or_else(|| locate_line(text, &path));
+        ConfigError::new(origin, line, &path, strip_location(&inner.to_string()))
+    })
+}
+
+/// Deserialize `T` from a YAML value that sits at `prefix` in the file `origin` whose
+/// source is `text` (e.g. an inline vessel inside a scenario).
+pub fn parse_value<T: serde::de::DeserializeOwned>(
+    value: serde_yaml::Value,
+    origin: &str,
+    text: &str,
+    prefix: &str,
+) -> Result<T, ConfigError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = join_path(prefix, &clean_path(&e.path().to_string()));
+        let inner = e.into_inner();
+        ConfigError::at(origin, text, &path, strip_location(&inner.to_string()))
+    })
+}
+
+/// `a` + `.` + `b`, either may be empty; `b` may start with `[`.
+pub fn join_path(a: &str, b: &str) -> String {
+    if a.is_empty() {
+        b.to_string()
+    } else if b.is_empty() {
+        a.to_string()
+    } else if b.starts_with('[') {
+        format!("{a}{b}")
+    } else {
+        format!("{a}.{b}")
+    }
+}
+
+/// serde_path_to_error writes `.` for the root; we want an empty path there.
+fn clean_path(p: &str) -> String {
+    if p == "." {
+        String::new()
+    } else {
+        p.to_string()
+    }
+}
+
+/// serde_yaml appends " at line L column C"; the line is reported separately.
+fn strip_location(msg: &str) -> String {
+    match msg.rfind(" at line ") {
+        Some(i) if msg[i..].contains(" column ") => msg[..i].to_string(),
+        _ => msg.to_string(),
+    }
+}
+
 /// The 1-based line of a dotted key path (`a.b[2].c`) in block-style YAML text, or the
 /// line of the deepest part of the path that was found. serde_yaml keeps no spans after
 /// parsing, so semantic checks (negative mass, asymmetric matrix) find their line here.

@@ -1,1 +1,775 @@
 //! OWNER: dynamics core (issue 2): vessel files.
+//!
+//! A vessel file (YAML) describes one craft: rigid body, added mass, damping, restoring,
+//! thrusters, and optionally its wind and wave data (sections owned by the environment
+//! engineers). SI units, degrees only in `*_deg` keys. Example: config/vessels/otter.yaml.
+//!
+//! ```yaml
+//! name: otter
+//! attitude: euler                  # euler (surface craft) | quaternion (AUVs)
+//! water_density_kg_m3: 1025        # default 1025
+//! gravity_mps2: 9.81               # default 9.81
+//! rigid_body:
+//!   mass_kg: 80.0
+//!   cg_m: [0.153125, 0.0, -0.246875]   # CG in BODY from CO
+//!   inertia_about: cg              # cg | co
+//!   inertia_kg_m2: [[..], [..], [..]]
+//!   coriolis: linear_velocity_independent   # (8), default | lagrangian (7)
+//! added_mass:                      # M_A, positive (= -X_udot, ...), about CO
+//!   matrix: [[6 x 6]]              # or  diagonal: [6]
+//! damping:
+//!   linear: [[6 x 6]]              # or  linear_diagonal: [6]
+//!   quadratic_diagonal: [6]        # load -d_i |nu_r,i| nu_r,i
+//!   cross_flow: {length_m, draft_m, beam_m | cd_2d, strips: 20, rule: midpoint | pvs_stations}
+//! restoring:
+//!   surface: {matrix: [[6 x 6]]}   # or {waterplane_area_m2, displacement_m3, gm_t_m, gm_l_m, lcf_m}
+//!   underwater: {weight_n, buoyancy_n | displaced_volume_m3, cb_m}   # CG from rigid_body
+//!   extra_weights: [{mass_kg, position_m}]   # weights outside the hydrostatic balance
+//! thrusters:
+//!   - name: port
+//!     position_m: [-1.0, -0.395, 0.0]
+//!     direction: [1, 0, 0]         # or  azimuth: {rate_limit_deg_s, range_deg: [min, max]}
+//!     thrust: {k_ahead: 0.01108, k_astern: 0.006445}   # or {speed: [..], thrust_n: [..]}
+//!     time_constant_s: 0.1
+//!     speed_min: -101.7
+//!     speed_max: 103.9              # rad/s
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::environment::VesselWindConfig;
+use super::error::{join_path, parse_value, parse_yaml};
+use super::rao_files::VesselWaveConfig;
+use super::ConfigError;
+use crate::model::thrusters::{Orientation, ThrustCurve, Thruster};
+use crate::model::vessel::{
+    hoerner_cd_2d, AttitudeRepresentation, CoriolisForm, CrossFlowDrag, Damping, ExtraWeights,
+    InertiaAbout, Restoring, RigidBody, StripRule, Vessel,
+};
+use crate::model::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// The vessel catalogue, embedded so the binary runs from anywhere.
+pub const CATALOGUE: &[(&str, &str)] = &[
+    ("otter", include_str!("../../config/vessels/otter.yaml")),
+    ("supply", include_str!("../../config/vessels/supply.yaml")),
+    (
+        "remus100",
+        include_str!("../../config/vessels/remus100.yaml"),
+    ),
+];
+
+/// The YAML text of a catalogue vessel.
+pub fn catalogue(name: &str) -> Option<&'static str> {
+    CATALOGUE.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+fn default_rho() -> f64 {
+    1025.0
+}
+fn default_g() -> f64 {
+    9.81
+}
+
+/// A vessel file as written.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VesselConfig {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub sources: Vec<String>,
+    #[serde(default)]
+    pub attitude: AttitudeKind,
+    #[serde(default = "default_rho")]
+    pub water_density_kg_m3: f64,
+    #[serde(default = "default_g")]
+    pub gravity_mps2: f64,
+    pub rigid_body: RigidBodyConfig,
+    pub added_mass: AddedMassConfig,
+    #[serde(default)]
+    pub damping: DampingConfig,
+    pub restoring: RestoringConfig,
+    #[serde(default)]
+    pub thrusters: Vec<ThrusterConfig>,
+    #[serde(default)]
+    pub wind: Option<VesselWindConfig>,
+    #[serde(default)]
+    pub waves: Option<VesselWaveConfig>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AttitudeKind {
+    #[default]
+    Euler,
+    Quaternion,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaAboutKind {
+    Cg,
+    Co,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CoriolisKind {
+    #[default]
+    LinearVelocityIndependent,
+    Lagrangian,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyConfig {
+    pub mass_kg: f64,
+    pub cg_m: [f64; 3],
+    pub inertia_about: InertiaAboutKind,
+    pub inertia_kg_m2: Vec<Vec<f64>>,
+    #[serde(default)]
+    pub coriolis: CoriolisKind,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AddedMassConfig {
+    #[serde(default)]
+    pub matrix: Option<Vec<Vec<f64>>>,
+    #[serde(default)]
+    pub diagonal: Option<[f64; 6]>,
+}
+
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DampingConfig {
+    #[serde(default)]
+    pub linear: Option<Vec<Vec<f64>>>,
+    #[serde(default)]
+    pub linear_diagonal: Option<[f64; 6]>,
+    #[serde(default)]
+    pub quadratic_diagonal: Option<[f64; 6]>,
+    #[serde(default)]
+    pub cross_flow: Option<CrossFlowConfig>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum StripRuleKind {
+    #[default]
+    Midpoint,
+    PvsStations,
+}
+
+fn default_strips() -> usize {
+    20
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CrossFlowConfig {
+    pub length_m: f64,
+    pub draft_m: f64,
+    /// Section beam for Hoerner's coefficient (give this or `cd_2d`).
+    #[serde(default)]
+    pub beam_m: Option<f64>,
+    #[serde(default)]
+    pub cd_2d: Option<f64>,
+    #[serde(default = "default_strips")]
+    pub strips: usize,
+    #[serde(default)]
+    pub rule: StripRuleKind,
+    /// Overrides the vessel's water density for this term.
+    #[serde(default)]
+    pub water_density_kg_m3: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RestoringConfig {
+    #[serde(default)]
+    pub surface: Option<SurfaceRestoringConfig>,
+    #[serde(default)]
+    pub underwater: Option<UnderwaterRestoringConfig>,
+    #[serde(default)]
+    pub extra_weights: Vec<WeightConfig>,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceRestoringConfig {
+    #[serde(default)]
+    pub matrix: Option<Vec<Vec<f64>>>,
+    #[serde(default)]
+    pub waterplane_area_m2: Option<f64>,
+    #[serde(default)]
+    pub displacement_m3: Option<f64>,
+    #[serde(default)]
+    pub gm_t_m: Option<f64>,
+    #[serde(default)]
+    pub gm_l_m: Option<f64>,
+    /// x of the centre of flotation from CO, m.
+    #[serde(default)]
+    pub lcf_m: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct UnderwaterRestoringConfig {
+    /// Default: mass * g.
+    #[serde(default)]
+    pub weight_n: Option<f64>,
+    #[serde(default)]
+    pub buoyancy_n: Option<f64>,
+    #[serde(default)]
+    pub displaced_volume_m3: Option<f64>,
+    pub cb_m: [f64; 3],
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WeightConfig {
+    pub mass_kg: f64,
+    pub position_m: [f64; 3],
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ThrusterConfig {
+    pub name: String,
+    pub position_m: [f64; 3],
+    #[serde(default)]
+    pub direction: Option<[f64; 3]>,
+    #[serde(default)]
+    pub azimuth: Option<AzimuthConfig>,
+    pub thrust: ThrustConfig,
+    #[serde(default)]
+    pub time_constant_s: f64,
+    pub speed_min: f64,
+    pub speed_max: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AzimuthConfig {
+    pub rate_limit_deg_s: f64,
+    #[serde(default)]
+    pub range_deg: Option<[f64; 2]>,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustConfig {
+    #[serde(default)]
+    pub k_ahead: Option<f64>,
+    #[serde(default)]
+    pub k_astern: Option<f64>,
+    #[serde(default)]
+    pub speed: Option<Vec<f64>>,
+    #[serde(default)]
+    pub thrust_n: Option<Vec<f64>>,
+}
+
+/// A vessel file read and validated: its config, the model, and where it came from.
+#[derive(Clone, Debug)]
+pub struct LoadedVessel {
+    pub config: VesselConfig,
+    pub vessel: Vessel,
+    pub thrusters: Vec<Thruster>,
+    /// The file name (or `<catalogue otter>`) for errors.
+    pub origin: String,
+    /// Its YAML text, for error lines.
+    pub text: String,
+    /// Key path prefix of the vessel inside `text` (`vessel` for an inline mapping).
+    pub prefix: String,
+    /// Directory relative paths in the file are taken from.
+    pub base_dir: PathBuf,
+}
+
+impl LoadedVessel {
+    pub fn thruster_names(&self) -> Vec<String> {
+        self.thrusters.iter().map(|t| t.name.clone()).collect()
+    }
+}
+
+impl VesselConfig {
+    /// Read a vessel file.
+    pub fn from_file(path: &Path) -> Result<LoadedVessel, ConfigError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::from_yaml_str(&text, &origin, &base)
+    }
+
+    /// A catalogue vessel by name (`otter`, `supply`, `remus100`).
+    pub fn from_catalogue(name: &str) -> Option<Result<LoadedVessel, ConfigError>> {
+        catalogue(name).map(|text| {
+            Self::from_yaml_str(
+                text,
+                &format!("config/vessels/{name}.yaml (catalogue)"),
+                Path::new("config/vessels"),
+            )
+        })
+    }
+
+    /// Parse and validate a vessel file's text.
+    pub fn from_yaml_str(
+        text: &str,
+        origin: &str,
+        base_dir: &Path,
+    ) -> Result<LoadedVessel, ConfigError> {
+        let config: VesselConfig = parse_yaml(text, origin)?;
+        config.build(origin, text, "", base_dir)
+    }
+
+    /// Parse and validate a vessel given as a mapping at `prefix` inside `text`.
+    pub fn from_value(
+        value: serde_yaml::Value,
+        origin: &str,
+        text: &str,
+        prefix: &str,
+        base_dir: &Path,
+    ) -> Result<LoadedVessel, ConfigError> {
+        let config: VesselConfig = parse_value(value, origin, text, prefix)?;
+        config.build(origin, text, prefix, base_dir)
+    }
+
+    /// Validate and build the model.
+    pub fn build(
+        self,
+        origin: &str,
+        text: &str,
+        prefix: &str,
+        base_dir: &Path,
+    ) -> Result<LoadedVessel, ConfigError> {
+        let err =
+            |path: &str, msg: String| ConfigError::at(origin, text, &join_path(prefix, path), msg);
+        let positive = |path: &str, v: f64| -> Result<f64, ConfigError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(err(path, format!("expected a finite number > 0, got {v}")))
+            }
+        };
+        let finite3 = |path: &str, v: [f64; 3]| -> Result<Vector3, ConfigError> {
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(Vector3::new(v[0], v[1], v[2]))
+            } else {
+                Err(err(path, format!("expected 3 finite numbers, got {v:?}")))
+            }
+        };
+        let rho = positive("water_density_kg_m3", self.water_density_kg_m3)?;
+        let g = positive("gravity_mps2", self.gravity_mps2)?;
+
+        // Rigid body.
+        let rb = &self.rigid_body;
+        let mass = positive("rigid_body.mass_kg", rb.mass_kg)?;
+        let cg = finite3("rigid_body.cg_m", rb.cg_m)?;
+        let inertia: Matrix3 =
+            matrix_n::<3>(&rb.inertia_kg_m2).map_err(|m| err("rigid_body.inertia_kg_m2", m))?;
+        check_symmetric(&inertia).map_err(|m| err("rigid_body.inertia_kg_m2", m))?;
+        if nalgebra::Cholesky::new(inertia).is_none() {
+            return Err(err(
+                "rigid_body.inertia_kg_m2",
+                "expected a symmetric positive definite inertia matrix".into(),
+            ));
+        }
+        let about = match rb.inertia_about {
+            InertiaAboutKind::Cg => InertiaAbout::Cg,
+            InertiaAboutKind::Co => InertiaAbout::Co,
+        };
+        let form = match rb.coriolis {
+            CoriolisKind::LinearVelocityIndependent => CoriolisForm::LinearVelocityIndependent,
+            CoriolisKind::Lagrangian => CoriolisForm::Lagrangian,
+        };
+        let rigid_body = RigidBody::new(mass, cg, inertia, about, form);
+        if nalgebra::Cholesky::new(rigid_body.m_rb).is_none() {
+            return Err(err(
+                "rigid_body",
+                "M_RB is not positive definite (with inertia about CO, I_b - m S(r_g)^T S(r_g) must be positive definite)".into(),
+            ));
+        }
+
+        // Added mass.
+        let m_a = match (&self.added_mass.matrix, &self.added_mass.diagonal) {
+            (Some(m), None) => {
+                let m_a = matrix_n::<6>(m).map_err(|e| err("added_mass.matrix", e))?;
+                check_symmetric(&m_a).map_err(|e| err("added_mass.matrix", e))?;
+                m_a
+            }
+            (None, Some(d)) => {
+                finite_all(d).map_err(|e| err("added_mass.diagonal", e))?;
+                Matrix6::from_diagonal(&Vector6::from_column_slice(d))
+            }
+            _ => {
+                return Err(err(
+                    "added_mass",
+                    "expected exactly one of `matrix` (6x6) or `diagonal` (6 numbers)".into(),
+                ))
+            }
+        };
+
+        // Damping.
+        let d = &self.damping;
+        let linear = match (&d.linear, &d.linear_diagonal) {
+            (Some(m), None) => matrix_n::<6>(m).map_err(|e| err("damping.linear", e))?,
+            (None, Some(v)) => {
+                finite_all(v).map_err(|e| err("damping.linear_diagonal", e))?;
+                Matrix6::from_diagonal(&Vector6::from_column_slice(v))
+            }
+            (None, None) => Matrix6::zeros(),
+            _ => {
+                return Err(err(
+                    "damping",
+                    "give `linear` (6x6) or `linear_diagonal` (6 numbers), not both".into(),
+                ))
+            }
+        };
+        // Dissipation needs x^T D x >= 0: the symmetric part must be positive semidefinite.
+        let sym = 0.5 * (linear + linear.transpose());
+        let min_eig = sym.symmetric_eigenvalues().min();
+        if min_eig < -1e-9 * sym.abs().max() {
+            return Err(err(
+                "damping.linear",
+                format!("expected a dissipative matrix (symmetric part positive semidefinite); smallest eigenvalue {min_eig}"),
+            ));
+        }
+        let quadratic = match d.quadratic_diagonal {
+            Some(q) => {
+                if q.iter().any(|x| !x.is_finite() || *x < 0.0) {
+                    return Err(err(
+                        "damping.quadratic_diagonal",
+                        format!("expected 6 finite numbers >= 0, got {q:?}"),
+                    ));
+                }
+                Vector6::from_column_slice(&q)
+            }
+            None => Vector6::zeros(),
+        };
+        let cross_flow = match &d.cross_flow {
+            None => None,
+            Some(cf) => {
+                let p = "damping.cross_flow";
+                let length = positive(&format!("{p}.length_m"), cf.length_m)?;
+                let draft = positive(&format!("{p}.draft_m"), cf.draft_m)?;
+                let cd = match (cf.cd_2d, cf.beam_m) {
+                    (Some(cd), None) => {
+                        if !(cd.is_finite() && cd >= 0.0) {
+                            return Err(err(
+                                &format!("{p}.cd_2d"),
+                                format!("expected >= 0, got {cd}"),
+                            ));
+                        }
+                        cd
+                    }
+                    (None, Some(b)) => hoerner_cd_2d(positive(&format!("{p}.beam_m"), b)?, draft),
+                    _ => {
+                        return Err(err(
+                            p,
+                            "expected exactly one of `beam_m` (Hoerner's curve) or `cd_2d`".into(),
+                        ))
+                    }
+                };
+                if cf.strips == 0 || cf.strips > 1000 {
+                    return Err(err(
+                        &format!("{p}.strips"),
+                        format!("expected 1..=1000, got {}", cf.strips),
+                    ));
+                }
+                let rho_cf = match cf.water_density_kg_m3 {
+                    Some(r) => positive(&format!("{p}.water_density_kg_m3"), r)?,
+                    None => rho,
+                };
+                let rule = match cf.rule {
+                    StripRuleKind::Midpoint => StripRule::Midpoint,
+                    StripRuleKind::PvsStations => StripRule::PvsStations,
+                };
+                Some(CrossFlowDrag::new(
+                    length, draft, cd, rho_cf, cf.strips, rule,
+                ))
+            }
+        };
+        let damping = Damping {
+            linear,
+            quadratic,
+            cross_flow,
+        };
+
+        // Restoring.
+        let r = &self.restoring;
+        let restoring = match (&r.surface, &r.underwater) {
+            (Some(s), None) => {
+                let p = "restoring.surface";
+                match s.matrix.as_ref() {
+                    Some(m) => {
+                        if s.waterplane_area_m2.is_some()
+                            || s.displacement_m3.is_some()
+                            || s.gm_t_m.is_some()
+                            || s.gm_l_m.is_some()
+                        {
+                            return Err(err(
+                                p,
+                                "give either `matrix` or the hydrostatic quantities, not both"
+                                    .into(),
+                            ));
+                        }
+                        let gm = matrix_n::<6>(m).map_err(|e| err(&format!("{p}.matrix"), e))?;
+                        check_symmetric(&gm).map_err(|e| err(&format!("{p}.matrix"), e))?;
+                        Restoring::Surface { g: gm }
+                    }
+                    None => {
+                        let need = |name: &str, v: Option<f64>| {
+                            v.ok_or_else(|| {
+                                err(p, format!("missing `{name}` (or give `matrix`: 6x6 G)"))
+                            })
+                        };
+                        let awp = positive(
+                            &format!("{p}.waterplane_area_m2"),
+                            need("waterplane_area_m2", s.waterplane_area_m2)?,
+                        )?;
+                        let disp = positive(
+                            &format!("{p}.displacement_m3"),
+                            need("displacement_m3", s.displacement_m3)?,
+                        )?;
+                        let gmt = need("gm_t_m", s.gm_t_m)?;
+                        let gml = need("gm_l_m", s.gm_l_m)?;
+                        for (k, v) in [("gm_t_m", gmt), ("gm_l_m", gml), ("lcf_m", s.lcf_m)] {
+                            if !v.is_finite() {
+                                return Err(err(
+                                    &format!("{p}.{k}"),
+                                    format!("expected a finite number, got {v}"),
+                                ));
+                            }
+                        }
+                        Restoring::surface_from_hydrostatics(rho, g, awp, disp, gmt, gml, s.lcf_m)
+                    }
+                }
+            }
+            (None, Some(u)) => {
+                let p = "restoring.underwater";
+                let weight = match u.weight_n {
+                    Some(w) => positive(&format!("{p}.weight_n"), w)?,
+                    None => mass * g,
+                };
+                let buoyancy = match (u.buoyancy_n, u.displaced_volume_m3) {
+                    (Some(b), None) => positive(&format!("{p}.buoyancy_n"), b)?,
+                    (None, Some(v)) => rho * g * positive(&format!("{p}.displaced_volume_m3"), v)?,
+                    (None, None) => weight,
+                    _ => {
+                        return Err(err(
+                            p,
+                            "give `buoyancy_n` or `displaced_volume_m3`, not both".into(),
+                        ))
+                    }
+                };
+                Restoring::Underwater {
+                    weight_n: weight,
+                    buoyancy_n: buoyancy,
+                    r_g_m: cg,
+                    r_b_m: finite3(&format!("{p}.cb_m"), u.cb_m)?,
+                }
+            }
+            (None, None) => Restoring::None,
+            _ => {
+                return Err(err(
+                    "restoring",
+                    "expected one of `surface` or `underwater`, not both".into(),
+                ))
+            }
+        };
+        let mut extra = ExtraWeights::default();
+        for (i, w) in r.extra_weights.iter().enumerate() {
+            let p = format!("restoring.extra_weights[{i}]");
+            let m = positive(&format!("{p}.mass_kg"), w.mass_kg)?;
+            let pos = finite3(&format!("{p}.position_m"), w.position_m)?;
+            extra.weight_n += m * g;
+            extra.first_moment_nm += m * g * pos;
+        }
+
+        let attitude = match self.attitude {
+            AttitudeKind::Euler => AttitudeRepresentation::Euler,
+            AttitudeKind::Quaternion => AttitudeRepresentation::Quaternion,
+        };
+        let vessel = Vessel::new(
+            &self.name, rigid_body, m_a, damping, restoring, extra, attitude,
+        )
+        .map_err(|e| {
+            err(
+                "added_mass",
+                format!("{e}: the mass matrix must be symmetric positive definite"),
+            )
+        })?;
+
+        // Thrusters.
+        let mut thrusters = Vec::with_capacity(self.thrusters.len());
+        for (i, t) in self.thrusters.iter().enumerate() {
+            let p = format!("thrusters[{i}]");
+            if t.name.is_empty() {
+                return Err(err(
+                    &format!("{p}.name"),
+                    "expected a non-empty name".into(),
+                ));
+            }
+            if self.thrusters[..i].iter().any(|o| o.name == t.name) {
+                return Err(err(
+                    &format!("{p}.name"),
+                    format!("duplicate thruster name `{}`", t.name),
+                ));
+            }
+            let position = finite3(&format!("{p}.position_m"), t.position_m)?;
+            let orientation = match (&t.direction, &t.azimuth) {
+                (Some(dir), None) => {
+                    let d = finite3(&format!("{p}.direction"), *dir)?;
+                    if d.norm() < 1e-12 {
+                        return Err(err(
+                            &format!("{p}.direction"),
+                            "expected a non-zero vector".into(),
+                        ));
+                    }
+                    Orientation::Fixed {
+                        direction: d.normalize(),
+                    }
+                }
+                (None, Some(az)) => {
+                    let rate = positive(
+                        &format!("{p}.azimuth.rate_limit_deg_s"),
+                        az.rate_limit_deg_s,
+                    )?;
+                    let range = match az.range_deg {
+                        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                            Some((lo.to_radians(), hi.to_radians()))
+                        }
+                        Some(v) => {
+                            return Err(err(
+                                &format!("{p}.azimuth.range_deg"),
+                                format!("expected [min, max] with min < max, got {v:?}"),
+                            ))
+                        }
+                        None => None,
+                    };
+                    Orientation::Azimuth {
+                        rate_limit_rad_s: rate.to_radians(),
+                        range_rad: range,
+                    }
+                }
+                _ => {
+                    return Err(err(
+                        &p,
+                        "expected exactly one of `direction` (fixed) or `azimuth`".into(),
+                    ))
+                }
+            };
+            let th = &t.thrust;
+            let pt = format!("{p}.thrust");
+            let curve = match (th.k_ahead, th.k_astern, &th.speed, &th.thrust_n) {
+                (Some(ka), Some(kb), None, None) => {
+                    for (k, v) in [("k_ahead", ka), ("k_astern", kb)] {
+                        if !(v.is_finite() && v >= 0.0) {
+                            return Err(err(&format!("{pt}.{k}"), format!("expected a finite number >= 0, got {v}")));
+                        }
+                    }
+                    ThrustCurve::Quadratic { k_ahead: ka, k_astern: kb }
+                }
+                (None, None, Some(s), Some(f)) => {
+                    if s.len() < 2 || s.len() != f.len() {
+                        return Err(err(&pt, format!("expected `speed` and `thrust_n` of equal length >= 2, got {} and {}", s.len(), f.len())));
+                    }
+                    if s.windows(2).any(|w| !(w[1] > w[0])) || s.iter().chain(f).any(|x| !x.is_finite()) {
+                        return Err(err(&format!("{pt}.speed"), "expected finite, strictly increasing speeds".into()));
+                    }
+                    ThrustCurve::Table { speed: s.clone(), thrust_n: f.clone() }
+                }
+                _ => {
+                    return Err(err(&pt, "expected `k_ahead` and `k_astern` (f = K n|n|), or a table `speed` + `thrust_n`".into()))
+                }
+            };
+            if !(t.time_constant_s.is_finite() && t.time_constant_s >= 0.0) {
+                return Err(err(
+                    &format!("{p}.time_constant_s"),
+                    format!("expected >= 0, got {}", t.time_constant_s),
+                ));
+            }
+            if !(t.speed_min.is_finite()
+                && t.speed_max.is_finite()
+                && t.speed_min <= 0.0
+                && t.speed_max >= 0.0
+                && t.speed_min < t.speed_max)
+            {
+                return Err(err(&format!("{p}.speed_max"), format!("expected speed_min <= 0 <= speed_max, speed_min < speed_max, got {} and {}", t.speed_min, t.speed_max)));
+            }
+            thrusters.push(Thruster {
+                name: t.name.clone(),
+                position_m: position,
+                orientation,
+                curve,
+                time_constant_s: t.time_constant_s,
+                speed_min: t.speed_min,
+                speed_max: t.speed_max,
+                failed: false,
+            });
+        }
+
+        Ok(LoadedVessel {
+            config: self,
+            vessel,
+            thrusters,
+            origin: origin.to_string(),
+            text: text.to_string(),
+            prefix: prefix.to_string(),
+            base_dir: base_dir.to_path_buf(),
+        })
+    }
+}
+
+/// An N x N matrix from rows, or what was wrong with its shape.
+fn matrix_n<const N: usize>(rows: &[Vec<f64>]) -> Result<nalgebra::SMatrix<f64, N, N>, String> {
+    if rows.len() != N || rows.iter().any(|r| r.len() != N) {
+        let shape: Vec<usize> = rows.iter().map(|r| r.len()).collect();
+        return Err(format!(
+            "expected a {N}x{N} matrix (a list of {N} rows of {N} numbers), got {} rows of lengths {shape:?}",
+            rows.len()
+        ));
+    }
+    let mut m = nalgebra::SMatrix::<f64, N, N>::zeros();
+    for (i, r) in rows.iter().enumerate() {
+        for (j, &v) in r.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(format!(
+                    "expected finite numbers, got {v} at row {i} column {j}"
+                ));
+            }
+            m[(i, j)] = v;
+        }
+    }
+    Ok(m)
+}
+
+fn finite_all(v: &[f64]) -> Result<(), String> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("expected finite numbers, got {v:?}"))
+    }
+}
+
+/// Symmetric to 1e-6 of the largest entry (hydrodynamic codes print 6-7 digits).
+fn check_symmetric<const N: usize>(m: &nalgebra::SMatrix<f64, N, N>) -> Result<(), String> {
+    let scale = m.abs().max().max(f64::MIN_POSITIVE);
+    for i in 0..N {
+        for j in (i + 1)..N {
+            if (m[(i, j)] - m[(j, i)]).abs() > 1e-6 * scale {
+                return Err(format!(
+                    "expected a symmetric matrix: element [{i}][{j}] = {} but [{j}][{i}] = {}",
+                    m[(i, j)],
+                    m[(j, i)]
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,10 +1,33 @@
 //! State plus one fixed step: environment sample -> loads -> right-hand side -> integrator.
 //!
 //! OWNER: dynamics core (issue 2). The public API below is the contract the ROS node
-//! and the batch runner code against; keep the names, fill in the bodies.
+//! and the batch runner code against.
+//!
+//! One step of `step_s` seconds:
+//! 1. the environment is sampled once, at the step's start (time, eta, nu), and its loads
+//!    (tau_wind, tau_waves, tau_drift) and NED current are held over the step. Why: a
+//!    200-component sea costs a few microseconds per sample, four RK4 stages would cost
+//!    four times that against a target of 50,000 steps/s with environment, and the loads
+//!    vary on wave periods (seconds), far slower than a 10 ms step; the held value is
+//!    an O(h) approximation of a smooth forcing, like a zero-order hold in a controller.
+//! 2. the NED current is rotated into BODY with each RK4 stage's own attitude, so a
+//!    current constant in NED gives exactly the v_c^b dynamics of Theorem 2 (eq. 29-31);
+//! 3. shaft speeds follow their first-order lag and azimuth angles their rate limit in
+//!    closed form over the step (the commands are held), evaluated at each stage's time;
+//! 4. RK4 (default) integrates [position NED, attitude (Euler angles or quaternion), nu];
+//! 5. a non-finite result is refused (`SimError::NonFinite`) and the state kept.
+
+use nalgebra::SVector;
 
 use super::environment::{Environment, EnvironmentSample};
-use super::{Vector3, Vector6};
+use super::integrator::{self, Method, Stage};
+use super::kinematics::{
+    euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_from_quaternion,
+    rotation_zyx, t_zyx,
+};
+use super::thrusters::Thruster;
+use super::vessel::{current_in_body, AttitudeRepresentation, Vessel};
+use super::{Matrix3, Vector6};
 
 /// The full simulated state at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +44,26 @@ pub struct State {
     pub attitude_wxyz: [f64; 4],
     /// Per-thruster actuator state, in the vessel file's order.
     pub thrusters: Vec<ThrusterState>,
+}
+
+impl State {
+    /// A state at `time_s` = 0 with pose `eta` and velocity `nu`, actuators at rest
+    /// (the simulator sizes the thruster list to its vessel).
+    pub fn new(eta: Vector6, nu: Vector6) -> Self {
+        Self {
+            time_s: 0.0,
+            eta,
+            nu,
+            nu_dot: Vector6::zeros(),
+            attitude_wxyz: quaternion_from_euler(eta[3], eta[4], eta[5]),
+            thrusters: Vec::new(),
+        }
+    }
+
+    /// At rest at the origin, level, heading north.
+    pub fn at_rest() -> Self {
+        Self::new(Vector6::zeros(), Vector6::zeros())
+    }
 }
 
 /// One thruster's actuator state.
@@ -87,15 +130,83 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
-/// Placeholder so dependent code compiles; the dynamics core replaces this.
+/// The integrated vector: [N, E, D, attitude (phi, theta, psi, 0 | w, x, y, z), nu (6)].
+type X = SVector<f64, 13>;
+
+/// Per-thruster values held over one step (allocated once, reused).
+#[derive(Clone, Copy, Debug, Default)]
+struct ThrusterStep {
+    speed0: f64,
+    command: f64,
+    angle0: f64,
+    angle_command: f64,
+    /// exp(-t/T) at h/2 and h.
+    decay_mid: f64,
+    decay_end: f64,
+}
+
+/// A vessel, its thrusters and environment, the state, and one fixed step.
 pub struct Simulator {
-    state: State,
+    vessel: Vessel,
+    thrusters: Vec<Thruster>,
+    thruster_steps: Vec<ThrusterStep>,
     environment: Environment,
+    state: State,
+    initial: State,
     step_s: f64,
+    method: Method,
     output: StepOutput,
 }
 
 impl Simulator {
+    /// A simulator starting from `initial` (its eta angles decide the attitude; its
+    /// thruster list is resized to the thrusters given), stepping `step_s` seconds.
+    pub fn new(
+        vessel: Vessel,
+        thrusters: Vec<Thruster>,
+        environment: Environment,
+        initial: State,
+        step_s: f64,
+    ) -> Simulator {
+        assert!(
+            step_s > 0.0 && step_s.is_finite(),
+            "step_s must be > 0, got {step_s}"
+        );
+        let mut initial = initial;
+        initial
+            .thrusters
+            .resize(thrusters.len(), ThrusterState::default());
+        initial.attitude_wxyz =
+            quaternion_from_euler(initial.eta[3], initial.eta[4], initial.eta[5]);
+        let mut thruster_steps = vec![ThrusterStep::default(); thrusters.len()];
+        for (ts, th) in thruster_steps.iter_mut().zip(&thrusters) {
+            ts.decay_mid = th.speed_decay(0.5 * step_s);
+            ts.decay_end = th.speed_decay(step_s);
+        }
+        for (st, th) in initial.thrusters.iter_mut().zip(&thrusters) {
+            st.speed = st.speed.clamp(th.speed_min, th.speed_max);
+            st.thrust_n = th.thrust_n(st.speed);
+        }
+        Simulator {
+            vessel,
+            thrusters,
+            thruster_steps,
+            environment,
+            state: initial.clone(),
+            initial,
+            step_s,
+            method: Method::Rk4,
+            output: StepOutput::default(),
+        }
+    }
+
+    /// Use another integration scheme (RK4 is the default).
+    pub fn set_method(&mut self, method: Method) {
+        self.method = method;
+    }
+    pub fn method(&self) -> Method {
+        self.method
+    }
     /// Step size, s.
     pub fn step_s(&self) -> f64 {
         self.step_s
@@ -103,18 +214,278 @@ impl Simulator {
     pub fn state(&self) -> &State {
         &self.state
     }
+    pub fn initial_state(&self) -> &State {
+        &self.initial
+    }
     pub fn time_s(&self) -> f64 {
         self.state.time_s
+    }
+    /// Set the clock (e.g. to follow a ROS clock); the state is unchanged.
+    pub fn set_time_s(&mut self, time_s: f64) {
+        self.state.time_s = time_s;
+    }
+    /// Back to the initial eta, nu and actuator states; time is kept (clocks stay monotonic).
+    pub fn reset_state(&mut self) {
+        let t = self.state.time_s;
+        self.state = self.initial.clone();
+        self.state.time_s = t;
+    }
+    /// Replace the whole state (time included); thrusters are resized to the vessel's.
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+        self.state
+            .thrusters
+            .resize(self.thrusters.len(), ThrusterState::default());
+        if self.vessel.attitude == AttitudeRepresentation::Euler {
+            let e = &self.state.eta;
+            self.state.attitude_wxyz = quaternion_from_euler(e[3], e[4], e[5]);
+        }
+    }
+    pub fn vessel(&self) -> &Vessel {
+        &self.vessel
+    }
+    pub fn thrusters(&self) -> &[Thruster] {
+        &self.thrusters
+    }
+    /// Mark thruster `index` failed (no thrust, shaft spins down) or restore it.
+    /// Returns false if there is no such thruster.
+    pub fn set_thruster_failed(&mut self, index: usize, failed: bool) -> bool {
+        match self.thrusters.get_mut(index) {
+            Some(t) => {
+                t.failed = failed;
+                true
+            }
+            None => false,
+        }
+    }
+    pub fn environment(&self) -> &Environment {
+        &self.environment
     }
     pub fn environment_mut(&mut self) -> &mut Environment {
         &mut self.environment
     }
+    pub fn replace_environment(&mut self, environment: Environment) {
+        self.environment = environment;
+    }
     pub fn last_output(&self) -> &StepOutput {
         &self.output
     }
+
     /// Advance one fixed step of `step_s()` with `commands` held over it.
-    pub fn step(&mut self, _commands: &Commands) -> Result<&StepOutput, SimError> {
-        let _ = Vector3::zeros();
-        todo!("dynamics core")
+    pub fn step(&mut self, commands: &Commands) -> Result<&StepOutput, SimError> {
+        let sample = self
+            .environment
+            .sample(self.state.time_s, &self.state.eta, &self.state.nu);
+        self.step_with_sample(commands, sample)
     }
+
+    /// Advance one step with an environment sample given by the caller instead of
+    /// `Environment::sample` (its loads and NED current are held over the step).
+    pub fn step_with_sample(
+        &mut self,
+        commands: &Commands,
+        sample: EnvironmentSample,
+    ) -> Result<&StepOutput, SimError> {
+        let h = self.step_s;
+        let quaternion = self.vessel.attitude == AttitudeRepresentation::Quaternion;
+
+        // Actuator commands held over the step.
+        for (i, (ts, th)) in self
+            .thruster_steps
+            .iter_mut()
+            .zip(&self.thrusters)
+            .enumerate()
+        {
+            let st = &self.state.thrusters[i];
+            ts.speed0 = st.speed;
+            ts.angle0 = st.angle_rad;
+            ts.command = th.speed_command(commands.thruster_speed.get(i).copied().unwrap_or(0.0));
+            ts.angle_command = commands
+                .thruster_angle_rad
+                .get(i)
+                .copied()
+                .unwrap_or(st.angle_rad);
+        }
+
+        let tau_env = sample.tau_wind + sample.tau_waves + sample.tau_drift;
+        let tau_held = tau_env + commands.tau_body;
+        let current_ned = sample.current_ned_mps;
+
+        let s = &self.state;
+        let mut x = X::zeros();
+        x.fixed_rows_mut::<3>(0)
+            .copy_from(&s.eta.fixed_rows::<3>(0));
+        if quaternion {
+            x.fixed_rows_mut::<4>(3).copy_from_slice(&s.attitude_wxyz);
+        } else {
+            x[3] = s.eta[3];
+            x[4] = s.eta[4];
+            x[5] = s.eta[5];
+        }
+        x.fixed_rows_mut::<6>(7).copy_from(&s.nu);
+
+        // Loads reported for this step, at its start state.
+        let rot0 = attitude_rotation(&x, quaternion);
+        let omega0 = s.nu.fixed_rows::<3>(3).into_owned();
+        let (nu_c0, _) = current_in_body(&rot0, &current_ned, &omega0);
+        let vessel = &self.vessel;
+        let thrusters = &self.thrusters;
+        let steps = &self.thruster_steps;
+        let tau_thrusters0 = thruster_load(thrusters, steps, Stage::Start, h);
+        let loads = Loads {
+            wind: sample.tau_wind,
+            waves: sample.tau_waves,
+            drift: sample.tau_drift,
+            current: vessel.hydrodynamic_load(&(s.nu - nu_c0)) - vessel.hydrodynamic_load(&s.nu),
+            thrust: tau_thrusters0 + commands.tau_body,
+            environment: Vector6::zeros(),
+        };
+
+        let rhs = |stage: Stage, x: &X| -> X {
+            let rot = attitude_rotation(x, quaternion);
+            let nu = x.fixed_rows::<6>(7).into_owned();
+            let omega = nu.fixed_rows::<3>(3).into_owned();
+            let eta = eta_of(x, quaternion, &rot);
+            let (nu_c, nu_c_dot) = current_in_body(&rot, &current_ned, &omega);
+            let tau = tau_held + thruster_load(thrusters, steps, stage, h);
+            let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
+            let p_dot = rot * nu.fixed_rows::<3>(0);
+            let mut dx = X::zeros();
+            dx.fixed_rows_mut::<3>(0).copy_from(&p_dot);
+            if quaternion {
+                let q = [x[3], x[4], x[5], x[6]];
+                dx.fixed_rows_mut::<4>(3)
+                    .copy_from_slice(&quaternion_dot(&q, &omega));
+            } else {
+                let a = t_zyx(x[3], x[4]) * omega;
+                dx.fixed_rows_mut::<3>(3).copy_from(&a);
+            }
+            dx.fixed_rows_mut::<6>(7).copy_from(&nu_dot);
+            dx
+        };
+        let (mut x1, slope) = integrator::step(self.method, &x, h, rhs);
+
+        if quaternion {
+            let n = (x1[3] * x1[3] + x1[4] * x1[4] + x1[5] * x1[5] + x1[6] * x1[6]).sqrt();
+            for i in 3..7 {
+                x1[i] /= n;
+            }
+        }
+        if let Some(i) = x1.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                time_s: self.state.time_s,
+                what: format!("state component {} ({}) after a step", i, X_NAMES[i]),
+            });
+        }
+        if !loads_finite(&loads) {
+            return Err(SimError::NonFinite {
+                time_s: self.state.time_s,
+                what: "loads".to_string(),
+            });
+        }
+
+        // Commit.
+        let st = &mut self.state;
+        st.time_s += h;
+        st.eta[0] = x1[0];
+        st.eta[1] = x1[1];
+        st.eta[2] = x1[2];
+        if quaternion {
+            let q = [x1[3], x1[4], x1[5], x1[6]];
+            let e = euler_from_quaternion(&q);
+            st.eta[3] = e[0];
+            st.eta[4] = e[1];
+            st.eta[5] = e[2];
+            st.attitude_wxyz = q;
+        } else {
+            st.eta[3] = x1[3];
+            st.eta[4] = x1[4];
+            st.eta[5] = x1[5];
+            st.attitude_wxyz = quaternion_from_euler(x1[3], x1[4], x1[5]);
+        }
+        st.nu = x1.fixed_rows::<6>(7).into_owned();
+        st.nu_dot = slope.fixed_rows::<6>(7).into_owned();
+        for ((ts, th), s) in self
+            .thruster_steps
+            .iter()
+            .zip(&self.thrusters)
+            .zip(st.thrusters.iter_mut())
+        {
+            s.speed = ts.command + (ts.speed0 - ts.command) * ts.decay_end;
+            s.angle_rad = th.angle_after(ts.angle0, ts.angle_command, h);
+            s.thrust_n = th.thrust_n(s.speed);
+        }
+        let mut loads = loads;
+        loads.environment = loads.wind + loads.waves + loads.drift + loads.current;
+        self.output.loads = loads;
+        self.output.environment = sample;
+        Ok(&self.output)
+    }
+}
+
+const X_NAMES: [&str; 13] = [
+    "N",
+    "E",
+    "D",
+    "attitude 0",
+    "attitude 1",
+    "attitude 2",
+    "attitude 3",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
+];
+
+#[inline]
+fn attitude_rotation(x: &X, quaternion: bool) -> Matrix3 {
+    if quaternion {
+        let q = [x[3], x[4], x[5], x[6]];
+        let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+        // Stage states drift off the unit sphere by O(h^5); scale back for R.
+        let inv = 1.0 / n2.sqrt();
+        rotation_from_quaternion(&[q[0] * inv, q[1] * inv, q[2] * inv, q[3] * inv])
+    } else {
+        rotation_zyx(x[3], x[4], x[5])
+    }
+}
+
+/// eta for the restoring term. In quaternion mode the angles are only needed by a
+/// surface G matrix; underwater restoring uses R alone.
+#[inline]
+fn eta_of(x: &X, quaternion: bool, rot: &Matrix3) -> Vector6 {
+    if quaternion {
+        // phi, theta, psi from R (zyx).
+        let theta = (-rot[(2, 0)]).clamp(-1.0, 1.0).asin();
+        let phi = rot[(2, 1)].atan2(rot[(2, 2)]);
+        let psi = rot[(1, 0)].atan2(rot[(0, 0)]);
+        Vector6::new(x[0], x[1], x[2], phi, theta, psi)
+    } else {
+        Vector6::new(x[0], x[1], x[2], x[3], x[4], x[5])
+    }
+}
+
+/// Sum of thruster loads at a stage of the step, with speeds and angles in closed form.
+#[inline]
+fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h: f64) -> Vector6 {
+    let mut tau = Vector6::zeros();
+    for (th, ts) in thrusters.iter().zip(steps) {
+        let decay = match stage {
+            Stage::Start => 1.0,
+            Stage::Mid => ts.decay_mid,
+            Stage::End => ts.decay_end,
+        };
+        let speed = ts.command + (ts.speed0 - ts.command) * decay;
+        let angle = th.angle_after(ts.angle0, ts.angle_command, stage.offset_s(h));
+        tau += th.generalized_force(th.thrust_n(speed), angle);
+    }
+    tau
+}
+
+fn loads_finite(l: &Loads) -> bool {
+    [l.wind, l.waves, l.drift, l.current, l.thrust]
+        .iter()
+        .all(|v| v.iter().all(|x| x.is_finite()))
 }

@@ -1,0 +1,65 @@
+# REMUS 100 AUV (L = 1.6 m, diameter 0.19 m), as Fossen's Python Vehicle Simulator models
+# it: vehicles/remus100.py, commit c717e07 (matrices listed in
+# ../shared/data/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
+# Not modelled here: the tail rudder and stern planes (lift/drag of control surfaces) and
+# the advance-ratio dependence of the propeller; steer with the direct tau command.
+name: remus100
+description: >
+  REMUS 100 torpedo AUV: a prolate spheroid of semi-axes a = 0.8 m, b = 0.095 m (mass of
+  the displaced water), CG 2 cm below CB, one tail propeller.
+sources:
+  - "T. I. Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed., Wiley 2021, Section 8.4.2"
+  - "PythonVehicleSimulator vehicles/remus100.py (commit c717e073d7a839dcb5956cf20c595132f1fa249a)"
+  - "B. Allen, W. S. Vorus, T. Prestero, Propulsion system performance enhancements on REMUS AUVs, OCEANS 2000"
+attitude: quaternion
+water_density_kg_m3: 1026
+gravity_mps2: 9.81
+
+rigid_body:
+  # m = 4/3 pi rho a b^2; about CG: Ix = 2/5 m b^2, Iy = Iz = 1/5 m (a^2 + b^2).
+  mass_kg: 31.029384975800244
+  cg_m: [0.0, 0.0, 0.02]
+  inertia_about: cg
+  inertia_kg_m2:
+    - [0.11201607976263889, 0.0, 0.0]
+    - [0.0, 4.027769316783751, 0.0]
+    - [0.0, 0.0, 4.027769316783751]
+
+added_mass:
+  # Lamb's k-factors of the spheroid: [m k1, m k2, m k2, 0.3 Ix, k' Iy, k' Iy].
+  diagonal: [0.8389085933377652, 29.43763661573727, 29.43763661573727, 0.03360482392879167, 3.4262101147236135, 3.4262101147236135]
+
+damping:
+  # PVS's low-speed linear damping: M11/20 s, M22/20 s, M33/20 s, 2 (0.3) w_roll M44,
+  # 2 (0.8) w_pitch M55, M66/1 s with w = sqrt(W (z_g - z_b) / M_ii). PVS fades the surge
+  # and sway terms out as exp(-3 U_r); kept constant here (they are small at speed).
+  linear_diagonal: [1.5934146784569005, 3.0233510795768757, 3.0233510795768757, 0.5885193649140638, 10.787267243260233, 7.453979431507365]
+  # Surge drag 1/2 rho S CD_0 |u| u, S = 0.7 L D, CD_0 = 0.42 pi b^2 / S (Allen et al.).
+  quadratic_diagonal: [6.108910167110673, 0.0, 0.0, 0.0, 0.0, 0.0]
+  # Cross-flow drag as PVS: crossFlowDrag(L, diam, diam, nu_r), rho = 1026, 21 stations.
+  cross_flow:
+    length_m: 1.6
+    draft_m: 0.19
+    beam_m: 0.19
+    strips: 20
+    rule: pvs_stations
+
+restoring:
+  # Neutrally buoyant: W = B = m g, CB at CO.
+  underwater:
+    weight_n: 304.3982666126004
+    buoyancy_n: 304.3982666126004
+    cb_m: [0.0, 0.0, 0.0]
+
+thrusters:
+  # Propeller D = 0.14 m, thrust deduction 0.1: f = (1 - t) rho D^4 KT n_rps^2. Ahead KT is
+  # Wageningen KT at the design advance ratio (0.6632: 2.5 m/s at 1525 rpm) = 0.1798,
+  # astern the bollard value KT_0 = 0.4566 (PVS's values), converted to N/(rad/s)^2.
+  # 1525 rpm = 159.70 rad/s; shaft time constant 1 s.
+  - name: propeller
+    position_m: [-0.8, 0.0, 0.0]
+    direction: [1.0, 0.0, 0.0]
+    thrust: {k_ahead: 0.0016155930030022324, k_astern: 0.004102779561572966}
+    time_constant_s: 1.0
+    speed_min: -159.69762655748116
+    speed_max: 159.69762655748116

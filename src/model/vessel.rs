@@ -1,1 +1,0 @@
-//! OWNER: dynamics core (issue 2).

@@ -1,0 +1,159 @@
+//! One vessel's kinetics, eq. (32) of physics.md:
+//! M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau.
+//! Only the hydrodynamic terms see the current; the rigid body does not.
+//!
+//! OWNER: dynamics core (issue 2).
+
+pub mod damping;
+pub mod restoring;
+pub mod rigid_body;
+
+pub use damping::{hoerner_cd_2d, CrossFlowDrag, Damping, StripRule};
+pub use restoring::{ExtraWeights, Restoring};
+pub use rigid_body::{m2c, m2c_times, CoriolisForm, InertiaAbout, RigidBody};
+
+use super::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// How attitude is integrated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AttitudeRepresentation {
+    /// zyx Euler angles (surface craft; singular at pitch +-90 deg).
+    #[default]
+    Euler,
+    /// A unit quaternion, renormalised after each step (vehicles that pitch far).
+    Quaternion,
+}
+
+/// Why a set of vessel parameters is not a vessel.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VesselError {
+    /// M = M_RB + M_A is not symmetric positive definite.
+    MassNotPositiveDefinite,
+}
+
+impl std::fmt::Display for VesselError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            VesselError::MassNotPositiveDefinite => {
+                write!(f, "M = M_RB + M_A is not positive definite")
+            }
+        }
+    }
+}
+
+/// A vessel's constant model, with M and M^-1 precomputed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vessel {
+    pub name: String,
+    pub rigid_body: RigidBody,
+    /// Added mass M_A (symmetrised), about CO.
+    pub m_a: Matrix6,
+    /// M = M_RB + M_A.
+    pub m: Matrix6,
+    pub m_inv: Matrix6,
+    pub damping: Damping,
+    pub restoring: Restoring,
+    pub extra_weights: ExtraWeights,
+    pub attitude: AttitudeRepresentation,
+}
+
+impl Vessel {
+    pub fn new(
+        name: &str,
+        rigid_body: RigidBody,
+        m_a: Matrix6,
+        damping: Damping,
+        restoring: Restoring,
+        extra_weights: ExtraWeights,
+        attitude: AttitudeRepresentation,
+    ) -> Result<Self, VesselError> {
+        let m_a = 0.5 * (m_a + m_a.transpose());
+        let m = rigid_body.m_rb + m_a;
+        let chol = nalgebra::Cholesky::new(m).ok_or(VesselError::MassNotPositiveDefinite)?;
+        let m_inv = chol.inverse();
+        Ok(Self {
+            name: name.to_string(),
+            rigid_body,
+            m_a,
+            m,
+            m_inv,
+            damping,
+            restoring,
+            extra_weights,
+            attitude,
+        })
+    }
+
+    /// C_A(nu_r) by Theorem 1.
+    pub fn c_a(&self, nu_r: &Vector6) -> Matrix6 {
+        m2c(&self.m_a, nu_r)
+    }
+
+    /// The hydrodynamic load at relative velocity nu_r: -C_A(nu_r) nu_r - D(nu_r) nu_r.
+    #[inline]
+    pub fn hydrodynamic_load(&self, nu_r: &Vector6) -> Vector6 {
+        self.damping.load(nu_r) - m2c_times(&self.m_a, nu_r)
+    }
+
+    /// g(eta) including the extra weights (left-hand side sign).
+    #[inline]
+    pub fn restoring_lhs(&self, eta: &Vector6, rot: &Matrix3) -> Vector6 {
+        self.restoring.load_lhs(eta, rot) - self.extra_weights.load(rot)
+    }
+
+    /// nu_dot from eq. (32). `nu_c` is the current in BODY [u_c, v_c, w_c, 0, 0, 0] and
+    /// `nu_c_dot` its BODY time derivative (-S(nu2) v_c^b for a current constant in NED);
+    /// `rot` is R(Theta) of eta's attitude; `tau` all other loads (thrust, wind, waves).
+    /// M nu_dot = tau - C_RB(nu) nu - C_A(nu_r) nu_r - D(nu_r) nu_r - g(eta) + M_A nu_c_dot.
+    #[inline]
+    pub fn acceleration(
+        &self,
+        eta: &Vector6,
+        rot: &Matrix3,
+        nu: &Vector6,
+        nu_c: &Vector6,
+        nu_c_dot: &Vector6,
+        tau: &Vector6,
+    ) -> Vector6 {
+        let nu_r = nu - nu_c;
+        let rhs = tau - self.rigid_body.coriolis_force(nu) + self.hydrodynamic_load(&nu_r)
+            - self.restoring_lhs(eta, rot)
+            + self.m_a * nu_c_dot;
+        self.m_inv * rhs
+    }
+
+    /// nu_r_dot from eq. (38), the relative-velocity form of Theorem 2:
+    /// M nu_r_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau.
+    #[inline]
+    pub fn relative_acceleration(
+        &self,
+        eta: &Vector6,
+        rot: &Matrix3,
+        nu_r: &Vector6,
+        tau: &Vector6,
+    ) -> Vector6 {
+        let rhs = tau - self.rigid_body.coriolis_force(nu_r) + self.hydrodynamic_load(nu_r)
+            - self.restoring_lhs(eta, rot);
+        self.m_inv * rhs
+    }
+
+    /// Kinetic energy 1/2 nu^T M nu, J (with nu the velocity the mass matrix sees).
+    pub fn kinetic_energy_j(&self, nu: &Vector6) -> f64 {
+        0.5 * nu.dot(&(self.m * nu))
+    }
+}
+
+/// The BODY current [v_c^b; 0] and its derivative -S(nu2) v_c^b for a current constant in NED.
+#[inline]
+pub fn current_in_body(
+    rot: &Matrix3,
+    current_ned_mps: &Vector3,
+    omega: &Vector3,
+) -> (Vector6, Vector6) {
+    let vc = rot.transpose() * current_ned_mps;
+    let vc_dot = -omega.cross(&vc);
+    (
+        Vector6::new(vc.x, vc.y, vc.z, 0.0, 0.0, 0.0),
+        Vector6::new(vc_dot.x, vc_dot.y, vc_dot.z, 0.0, 0.0, 0.0),
+    )
+}

@@ -63,8 +63,21 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(
             .location()
             .map(|l| l.line())
             .or_else(|| locate_line(text, &path));
-        ConfigError::new(origin, line, &path, strip_location(&inner.to_string()))
+        let msg = strip_path_prefix(&strip_location(&inner.to_string()), &path);
+        ConfigError::new(origin, line, &path, msg)
     })
+}
+
+/// serde_yaml starts some messages with the path (`rigid_body: unknown field ...`);
+/// the path is reported separately.
+fn strip_path_prefix(msg: &str, path: &str) -> String {
+    if let Some(i) = msg.find(": ") {
+        let head = &msg[..i];
+        if !head.contains(' ') && path.starts_with(head) {
+            return msg[i + 2..].to_string();
+        }
+    }
+    msg.to_string()
 }
 
 /// Deserialize `T` from a YAML value that sits at `prefix` in the file `origin` whose

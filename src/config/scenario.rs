@@ -1,1 +1,657 @@
-//! OWNER: dynamics core (issue 2): the scenario file (simulation, vessel, initial state, environment, ros, timeline).
+//! OWNER: dynamics core (issue 2): the scenario file (simulation, vessel, initial state,
+//! environment, ros, timeline).
+//!
+//! ```yaml
+//! simulation:
+//!   rate_hz: 100                 # loop rate (default 100)
+//!   substeps: 1                  # physics steps per loop tick: step = 1 / (rate_hz substeps)
+//!   integrator: rk4              # rk4 (default) | euler
+//!   mode: realtime               # realtime | faster_than_realtime | as_fast_as_possible | paused | lockstep
+//!   real_time_factor: 1.0
+//!   seed: 1                      # one seed for every random source
+//!   duration_s: 120              # optional
+//!   lockstep_timeout_s: 1.0
+//! ros: {...}                     # config::ros::RosConfig
+//! vessel: otter                  # a catalogue name, a path (from this file's folder), or a mapping
+//! initial:
+//!   eta: {north_m: 0, east_m: 0, down_m: 0, roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
+//!   nu: {u_mps: 0, v_mps: 0, w_mps: 0, p_deg_s: 0, q_deg_s: 0, r_deg_s: 0}
+//!   thruster_speed: {port: 0}    # initial shaft speeds, rad/s
+//! environment: {...}             # config::environment::EnvironmentConfig
+//! commands:                      # held until changed
+//!   thruster_speed: {port: 100, starboard: 100}     # rad/s
+//!   thruster_angle_deg: {}       # azimuth thrusters
+//!   tau: {x_n: 0, y_n: 0, z_n: 0, k_nm: 0, m_nm: 0, n_nm: 0}   # direct BODY force at CO
+//! timeline:                      # events, applied at the first tick with t >= at_s
+//!   - at_s: 30
+//!     thruster_speed: {port: 50}
+//!     tau: {n_nm: 10}            # replaces the held tau (unlisted components 0)
+//!     wrench: {tau: {y_n: 20}, duration_s: 5}   # added for duration_s, then removed
+//!     fail_thrusters: [starboard]
+//!     restore_thrusters: []
+//!     wind: {...}                # a new value of environment.wind (also waves, current)
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::Deserialize;
+
+use super::environment::{build_environment, EnvironmentConfig};
+use super::error::{parse_value, parse_yaml};
+use super::rao_files::load_vessel_raos;
+use super::ros::RosConfig;
+use super::vessel::{LoadedVessel, VesselConfig, CATALOGUE};
+use super::ConfigError;
+use crate::model::environment::rao::VesselRaos;
+use crate::model::environment::Environment;
+use crate::model::integrator::Method;
+use crate::model::simulator::{Commands, Simulator, State, ThrusterState};
+use crate::model::Vector6;
+
+/// The embedded default scenario: the Otter (see config/scenarios/default.yaml).
+pub const DEFAULT_SCENARIO: &str = include_str!("../../config/scenarios/default.yaml");
+
+/// How the loop paces itself against the wall clock.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    #[default]
+    Realtime,
+    FasterThanRealtime,
+    AsFastAsPossible,
+    Paused,
+    Lockstep,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    #[default]
+    Rk4,
+    Euler,
+}
+
+fn default_rate() -> f64 {
+    100.0
+}
+fn one_f() -> f64 {
+    1.0
+}
+fn one_u64() -> u64 {
+    1
+}
+fn one_u32() -> u32 {
+    1
+}
+
+/// The `simulation:` section.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    #[serde(default = "default_rate")]
+    pub rate_hz: f64,
+    #[serde(default = "one_u32")]
+    pub substeps: u32,
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    #[serde(default)]
+    pub mode: Mode,
+    #[serde(default = "one_f")]
+    pub real_time_factor: f64,
+    #[serde(default = "one_u64")]
+    pub seed: u64,
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    #[serde(default = "one_f")]
+    pub lockstep_timeout_s: f64,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: default_rate(),
+            substeps: 1,
+            integrator: IntegratorKind::Rk4,
+            mode: Mode::Realtime,
+            real_time_factor: 1.0,
+            seed: 1,
+            duration_s: None,
+            lockstep_timeout_s: 1.0,
+        }
+    }
+}
+
+/// eta at the config boundary: metres and degrees.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct EtaConfig {
+    pub north_m: f64,
+    pub east_m: f64,
+    pub down_m: f64,
+    pub roll_deg: f64,
+    pub pitch_deg: f64,
+    pub yaw_deg: f64,
+}
+
+/// nu at the config boundary: m/s and deg/s.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct NuConfig {
+    pub u_mps: f64,
+    pub v_mps: f64,
+    pub w_mps: f64,
+    pub p_deg_s: f64,
+    pub q_deg_s: f64,
+    pub r_deg_s: f64,
+}
+
+/// The `initial:` section.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    pub eta: EtaConfig,
+    pub nu: NuConfig,
+    /// Initial shaft speeds by thruster name, rad/s.
+    pub thruster_speed: BTreeMap<String, f64>,
+}
+
+/// A generalized force at the config boundary, BODY at CO.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TauConfig {
+    pub x_n: f64,
+    pub y_n: f64,
+    pub z_n: f64,
+    pub k_nm: f64,
+    pub m_nm: f64,
+    pub n_nm: f64,
+}
+
+impl TauConfig {
+    pub fn to_vector(&self) -> Vector6 {
+        Vector6::new(
+            self.x_n, self.y_n, self.z_n, self.k_nm, self.m_nm, self.n_nm,
+        )
+    }
+}
+
+/// The `commands:` section: held until a timeline event changes them.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct CommandsConfig {
+    /// Shaft-speed commands by thruster name, rad/s (unlisted: 0).
+    pub thruster_speed: BTreeMap<String, f64>,
+    /// Azimuth-angle commands by thruster name, degrees (unlisted: 0).
+    pub thruster_angle_deg: BTreeMap<String, f64>,
+    pub tau: Option<TauConfig>,
+}
+
+/// A wrench applied for a while.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WrenchConfig {
+    pub tau: TauConfig,
+    pub duration_s: f64,
+}
+
+/// One timeline event as written.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EventConfig {
+    pub at_s: f64,
+    #[serde(default)]
+    pub thruster_speed: BTreeMap<String, f64>,
+    #[serde(default)]
+    pub thruster_angle_deg: BTreeMap<String, f64>,
+    #[serde(default)]
+    pub tau: Option<TauConfig>,
+    #[serde(default)]
+    pub wrench: Option<WrenchConfig>,
+    #[serde(default)]
+    pub fail_thrusters: Vec<String>,
+    #[serde(default)]
+    pub restore_thrusters: Vec<String>,
+    #[serde(default)]
+    pub wind: Option<serde_yaml::Value>,
+    #[serde(default)]
+    pub waves: Option<serde_yaml::Value>,
+    #[serde(default)]
+    pub current: Option<serde_yaml::Value>,
+}
+
+/// A validated timeline event: thruster names resolved to indices, angles in radians,
+/// environment changes resolved to the full environment config after the event.
+#[derive(Clone, Debug)]
+pub struct TimelineEvent {
+    pub at_s: f64,
+    pub thruster_speed: Vec<(usize, f64)>,
+    pub thruster_angle_rad: Vec<(usize, f64)>,
+    pub tau_body: Option<Vector6>,
+    /// (tau, duration_s).
+    pub wrench: Option<(Vector6, f64)>,
+    pub fail_thrusters: Vec<usize>,
+    pub restore_thrusters: Vec<usize>,
+    pub environment: Option<EnvironmentConfig>,
+    /// Key path of the event in the scenario file (`timeline[3]`), for errors.
+    pub key_path: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    #[serde(default)]
+    simulation: SimulationConfig,
+    #[serde(default)]
+    ros: RosConfig,
+    vessel: serde_yaml::Value,
+    #[serde(default)]
+    initial: InitialConfig,
+    #[serde(default)]
+    environment: Option<serde_yaml::Value>,
+    #[serde(default)]
+    commands: CommandsConfig,
+    #[serde(default)]
+    timeline: Vec<EventConfig>,
+}
+
+/// A scenario, read and validated.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub simulation: SimulationConfig,
+    pub ros: RosConfig,
+    pub vessel: LoadedVessel,
+    pub initial: InitialConfig,
+    pub environment: EnvironmentConfig,
+    pub commands: CommandsConfig,
+    /// Sorted by time (stable: events at the same time keep the file's order).
+    pub timeline: Vec<TimelineEvent>,
+    /// The scenario file (or `<embedded default scenario>`), its text and folder.
+    pub origin: String,
+    pub text: String,
+    pub base_dir: PathBuf,
+    raos: Option<Arc<VesselRaos>>,
+}
+
+impl Scenario {
+    pub fn from_file(path: &Path) -> Result<Scenario, ConfigError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
+        let base = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        Self::from_yaml_str(&text, &origin, &base)
+    }
+
+    /// The embedded default scenario (the binary runs from anywhere).
+    pub fn embedded_default() -> Result<Scenario, ConfigError> {
+        Self::from_yaml_str(
+            DEFAULT_SCENARIO,
+            "<embedded default scenario>",
+            Path::new("."),
+        )
+    }
+
+    pub fn from_yaml_str(
+        text: &str,
+        origin: &str,
+        base_dir: &Path,
+    ) -> Result<Scenario, ConfigError> {
+        let file: ScenarioFile = parse_yaml(text, origin)?;
+        let err = |path: &str, msg: String| ConfigError::at(origin, text, path, msg);
+
+        let sim = &file.simulation;
+        let pos = |path: &str, v: f64| -> Result<(), ConfigError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(err(path, format!("expected a finite number > 0, got {v}")))
+            }
+        };
+        pos("simulation.rate_hz", sim.rate_hz)?;
+        pos("simulation.real_time_factor", sim.real_time_factor)?;
+        pos("simulation.lockstep_timeout_s", sim.lockstep_timeout_s)?;
+        if sim.substeps == 0 {
+            return Err(err(
+                "simulation.substeps",
+                "expected an integer >= 1".into(),
+            ));
+        }
+        if let Some(d) = sim.duration_s {
+            pos("simulation.duration_s", d)?;
+        }
+
+        // The vessel: catalogue name, path, or inline mapping.
+        let vessel = match &file.vessel {
+            serde_yaml::Value::String(s) => resolve_vessel(s, origin, text, base_dir)?,
+            v @ serde_yaml::Value::Mapping(_) => {
+                VesselConfig::from_value(v.clone(), origin, text, "vessel", base_dir)?
+            }
+            _ => {
+                return Err(err(
+                    "vessel",
+                    "expected a catalogue name, a path to a vessel file, or a mapping".into(),
+                ))
+            }
+        };
+        let names = vessel.thruster_names();
+        let index = |path: &str, name: &str| -> Result<usize, ConfigError> {
+            names.iter().position(|n| n == name).ok_or_else(|| {
+                err(
+                    path,
+                    format!("no thruster named `{name}`; the vessel has {names:?}"),
+                )
+            })
+        };
+
+        for (k, v) in [
+            ("north_m", file.initial.eta.north_m),
+            ("east_m", file.initial.eta.east_m),
+            ("down_m", file.initial.eta.down_m),
+            ("roll_deg", file.initial.eta.roll_deg),
+            ("pitch_deg", file.initial.eta.pitch_deg),
+            ("yaw_deg", file.initial.eta.yaw_deg),
+        ] {
+            if !v.is_finite() {
+                return Err(err(
+                    &format!("initial.eta.{k}"),
+                    "expected a finite number".into(),
+                ));
+            }
+        }
+        if file.initial.eta.pitch_deg.abs() >= 90.0 {
+            return Err(err(
+                "initial.eta.pitch_deg",
+                "expected |pitch| < 90 deg (zyx Euler angles)".into(),
+            ));
+        }
+        for name in file.initial.thruster_speed.keys() {
+            index(&format!("initial.thruster_speed.{name}"), name)?;
+        }
+        for name in file.commands.thruster_speed.keys() {
+            index(&format!("commands.thruster_speed.{name}"), name)?;
+        }
+        for name in file.commands.thruster_angle_deg.keys() {
+            index(&format!("commands.thruster_angle_deg.{name}"), name)?;
+        }
+
+        // Environment: keep the raw section so timeline events can replace sub-sections.
+        let raw_env = file
+            .environment
+            .clone()
+            .unwrap_or(serde_yaml::Value::Mapping(Default::default()));
+        let environment: EnvironmentConfig =
+            parse_value(raw_env.clone(), origin, text, "environment")?;
+
+        // Timeline.
+        let mut running_env = raw_env;
+        let mut timeline = Vec::with_capacity(file.timeline.len());
+        for (i, ev) in file.timeline.iter().enumerate() {
+            let p = format!("timeline[{i}]");
+            if !(ev.at_s.is_finite() && ev.at_s >= 0.0) {
+                return Err(err(
+                    &format!("{p}.at_s"),
+                    format!("expected a time >= 0, got {}", ev.at_s),
+                ));
+            }
+            let mut e = TimelineEvent {
+                at_s: ev.at_s,
+                thruster_speed: Vec::new(),
+                thruster_angle_rad: Vec::new(),
+                tau_body: ev.tau.as_ref().map(TauConfig::to_vector),
+                wrench: None,
+                fail_thrusters: Vec::new(),
+                restore_thrusters: Vec::new(),
+                environment: None,
+                key_path: p.clone(),
+            };
+            for (name, &v) in &ev.thruster_speed {
+                let path = format!("{p}.thruster_speed.{name}");
+                let j = index(&path, name)?;
+                if !v.is_finite() {
+                    return Err(err(&path, "expected a finite speed, rad/s".into()));
+                }
+                e.thruster_speed.push((j, v));
+            }
+            for (name, &v) in &ev.thruster_angle_deg {
+                let path = format!("{p}.thruster_angle_deg.{name}");
+                let j = index(&path, name)?;
+                if !v.is_finite() {
+                    return Err(err(&path, "expected a finite angle, degrees".into()));
+                }
+                e.thruster_angle_rad.push((j, v.to_radians()));
+            }
+            if let Some(w) = &ev.wrench {
+                if !(w.duration_s.is_finite() && w.duration_s > 0.0) {
+                    return Err(err(
+                        &format!("{p}.wrench.duration_s"),
+                        format!("expected > 0, got {}", w.duration_s),
+                    ));
+                }
+                e.wrench = Some((w.tau.to_vector(), w.duration_s));
+            }
+            for (k, name) in ev.fail_thrusters.iter().enumerate() {
+                e.fail_thrusters
+                    .push(index(&format!("{p}.fail_thrusters[{k}]"), name)?);
+            }
+            for (k, name) in ev.restore_thrusters.iter().enumerate() {
+                e.restore_thrusters
+                    .push(index(&format!("{p}.restore_thrusters[{k}]"), name)?);
+            }
+            let mut env_changed = false;
+            for (key, val) in [
+                ("wind", &ev.wind),
+                ("waves", &ev.waves),
+                ("current", &ev.current),
+            ] {
+                if let Some(v) = val {
+                    if let serde_yaml::Value::Mapping(m) = &mut running_env {
+                        m.insert(serde_yaml::Value::String(key.into()), v.clone());
+                    }
+                    env_changed = true;
+                }
+            }
+            if env_changed {
+                // Errors are reported at the event, where the new value was written.
+                let cfg: EnvironmentConfig = serde_path_to_error::deserialize(running_env.clone())
+                    .map_err(|er| {
+                        let path = er.path().to_string();
+                        err(
+                            &p,
+                            format!(
+                                "environment after this event, at `{path}`: {}",
+                                er.into_inner()
+                            ),
+                        )
+                    })?;
+                e.environment = Some(cfg);
+            }
+            timeline.push(e);
+        }
+        timeline.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
+
+        // The vessel's RAOs, read once.
+        let raos = match &vessel.config.waves {
+            Some(w) => Some(Arc::new(load_vessel_raos(
+                w,
+                &vessel.base_dir,
+                &vessel.origin,
+            )?)),
+            None => None,
+        };
+
+        let scenario = Scenario {
+            simulation: file.simulation,
+            ros: file.ros,
+            vessel,
+            initial: file.initial,
+            environment,
+            commands: file.commands,
+            timeline,
+            origin: origin.to_string(),
+            text: text.to_string(),
+            base_dir: base_dir.to_path_buf(),
+            raos,
+        };
+        // Fail early on an environment the environment builder refuses.
+        scenario.build_environment(&scenario.environment)?;
+        Ok(scenario)
+    }
+
+    /// The physics step, s: 1 / (rate_hz substeps).
+    pub fn step_s(&self) -> f64 {
+        1.0 / (self.simulation.rate_hz * self.simulation.substeps as f64)
+    }
+
+    /// Physics steps per loop tick.
+    pub fn substeps(&self) -> u32 {
+        self.simulation.substeps
+    }
+
+    pub fn thruster_names(&self) -> Vec<String> {
+        self.vessel.thruster_names()
+    }
+
+    pub fn vessel_name(&self) -> &str {
+        &self.vessel.config.name
+    }
+
+    /// The vessel's RAO tables, loaded once (None without a `waves:` section).
+    pub fn raos(&self) -> Option<Arc<VesselRaos>> {
+        self.raos.clone()
+    }
+
+    /// An environment for this vessel from `cfg` (the scenario's own section, a ROS
+    /// parameter change, or a timeline event's), without re-reading any file.
+    pub fn build_environment(&self, cfg: &EnvironmentConfig) -> Result<Environment, ConfigError> {
+        build_environment(
+            cfg,
+            self.vessel.config.wind.as_ref(),
+            self.raos.clone(),
+            self.simulation.seed,
+            &self.origin,
+            &self.text,
+        )
+    }
+
+    /// The initial state: eta and nu from `initial`, shaft speeds as given.
+    pub fn initial_state(&self) -> State {
+        let e = &self.initial.eta;
+        let n = &self.initial.nu;
+        let eta = Vector6::new(
+            e.north_m,
+            e.east_m,
+            e.down_m,
+            e.roll_deg.to_radians(),
+            e.pitch_deg.to_radians(),
+            e.yaw_deg.to_radians(),
+        );
+        let nu = Vector6::new(
+            n.u_mps,
+            n.v_mps,
+            n.w_mps,
+            n.p_deg_s.to_radians(),
+            n.q_deg_s.to_radians(),
+            n.r_deg_s.to_radians(),
+        );
+        let mut s = State::new(eta, nu);
+        s.thrusters = self
+            .vessel
+            .thrusters
+            .iter()
+            .map(|t| ThrusterState {
+                speed: self
+                    .initial
+                    .thruster_speed
+                    .get(&t.name)
+                    .copied()
+                    .unwrap_or(0.0),
+                ..Default::default()
+            })
+            .collect();
+        s
+    }
+
+    /// The commands of the `commands:` section (before any timeline event).
+    pub fn initial_commands(&self) -> Commands {
+        let th = &self.vessel.thrusters;
+        Commands {
+            tau_body: self
+                .commands
+                .tau
+                .as_ref()
+                .map(TauConfig::to_vector)
+                .unwrap_or_else(Vector6::zeros),
+            thruster_speed: th
+                .iter()
+                .map(|t| {
+                    self.commands
+                        .thruster_speed
+                        .get(&t.name)
+                        .copied()
+                        .unwrap_or(0.0)
+                })
+                .collect(),
+            thruster_angle_rad: th
+                .iter()
+                .map(|t| {
+                    self.commands
+                        .thruster_angle_deg
+                        .get(&t.name)
+                        .copied()
+                        .unwrap_or(0.0)
+                        .to_radians()
+                })
+                .collect(),
+        }
+    }
+
+    /// A simulator for this scenario, at the initial state, with its environment.
+    pub fn build_simulator(&self) -> Result<Simulator, ConfigError> {
+        let env = self.build_environment(&self.environment)?;
+        let mut sim = Simulator::new(
+            self.vessel.vessel.clone(),
+            self.vessel.thrusters.clone(),
+            env,
+            self.initial_state(),
+            self.step_s(),
+        );
+        sim.set_method(match self.simulation.integrator {
+            IntegratorKind::Rk4 => Method::Rk4,
+            IntegratorKind::Euler => Method::Euler,
+        });
+        Ok(sim)
+    }
+}
+
+/// `vessel: NAME` is a catalogue vessel; anything else a path from the scenario's folder.
+fn resolve_vessel(
+    s: &str,
+    origin: &str,
+    text: &str,
+    base_dir: &Path,
+) -> Result<LoadedVessel, ConfigError> {
+    let looks_like_path = s.contains('/') || s.ends_with(".yaml") || s.ends_with(".yml");
+    if !looks_like_path {
+        if let Some(v) = VesselConfig::from_catalogue(s) {
+            return v;
+        }
+    }
+    let path = base_dir.join(s);
+    if path.is_file() {
+        return VesselConfig::from_file(&path);
+    }
+    let names: Vec<&str> = CATALOGUE.iter().map(|(n, _)| *n).collect();
+    Err(ConfigError::at(
+        origin,
+        text,
+        "vessel",
+        format!(
+            "`{s}` is neither a catalogue vessel ({names:?}) nor a file ({} not found)",
+            path.display()
+        ),
+    ))
+}

@@ -73,7 +73,7 @@ fn default_g() -> f64 {
 }
 
 /// A vessel file as written.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VesselConfig {
     pub name: String,
@@ -679,7 +679,7 @@ impl VesselConfig {
                     if s.len() < 2 || s.len() != f.len() {
                         return Err(err(&pt, format!("expected `speed` and `thrust_n` of equal length >= 2, got {} and {}", s.len(), f.len())));
                     }
-                    if s.windows(2).any(|w| !(w[1] > w[0])) || s.iter().chain(f).any(|x| !x.is_finite()) {
+                    if s.windows(2).any(|w| w[1] <= w[0]) || s.iter().chain(f).any(|x| !x.is_finite()) {
                         return Err(err(&format!("{pt}.speed"), "expected finite, strictly increasing speeds".into()));
                     }
                     ThrustCurve::Table { speed: s.clone(), thrust_n: f.clone() }

@@ -1,1 +1,230 @@
 //! OWNER: dynamics core (issue 2): headless batch runs to CSV.
+//!
+//! ```text
+//! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out run.csv] [--every N]
+//! ```
+//! Runs the scenario headless, as fast as the CPU allows, for `--duration` seconds (else
+//! the scenario's `simulation.duration_s`), with the commands of its `commands:` section
+//! changed by its `timeline:`, and writes CSV to `--out` (default: standard output).
+//! SCENARIO may be `default` for the embedded default scenario. `--every N` writes every
+//! N-th physics step (default 1; the first and last rows are always written).
+//! The physics step is 1 / (simulation.rate_hz * simulation.substeps).
+//!
+//! CSV columns (one header line, then one row per written step; SI units, radians):
+//! - `t`: time, s
+//! - `N, E, D`: position in NED, m; `phi, theta, psi`: zyx Euler angles, rad (psi is
+//!   not wrapped for Euler-angle vessels, it keeps growing in a steady turn)
+//! - `u, v, w`: BODY linear velocity, m/s; `p, q, r`: BODY angular velocity, rad/s
+//! - per thruster, in the vessel file's order: `<name>_speed` (shaft speed, rad/s),
+//!   `<name>_angle` (azimuth angle, rad; 0 for fixed thrusters), `<name>_thrust` (N)
+//! - per load `wind, waves, drift, current, thrust, environment`: `<load>_X, <load>_Y,
+//!   <load>_Z` (N) and `<load>_K, <load>_M, <load>_N` (N m), BODY at CO. `current` is
+//!   the current's share of the hydrodynamic load, hydro(nu_r) - hydro(nu); `thrust` is
+//!   the thrusters plus the direct tau command; `environment` = wind + waves + drift +
+//!   current. Loads are those that drove the step ending at `t` (sampled at its start,
+//!   t - h); on the first row (t = 0, before any step) they are 0.
+//! - `current_N, current_E, current_D`: current velocity in NED (the way the water
+//!   moves), m/s; `wind_N, wind_E, wind_D`: wind velocity in NED (the way the air
+//!   moves), m/s; `wave_elevation`: wave elevation at the craft, m, positive up.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::config::scenario::Scenario;
+use crate::io::timeline::Timeline;
+use crate::model::simulator::{Simulator, State, StepOutput};
+
+const LOADS: [&str; 6] = ["wind", "waves", "drift", "current", "thrust", "environment"];
+const DOF: [&str; 6] = ["X", "Y", "Z", "K", "M", "N"];
+
+/// Parsed command line of `vessel-sim batch`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchArgs {
+    pub scenario: String,
+    pub duration_s: Option<f64>,
+    pub out: Option<String>,
+    pub every: usize,
+}
+
+pub const USAGE: &str =
+    "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv] [--every N]";
+
+impl BatchArgs {
+    /// Parse the arguments after `batch` (a leading `batch` is skipped).
+    pub fn parse(args: &[String]) -> Result<BatchArgs, String> {
+        let mut it = args.iter().peekable();
+        if it.peek().map(|s| s.as_str()) == Some("batch") {
+            it.next();
+        }
+        let mut scenario = None;
+        let mut duration_s = None;
+        let mut out = None;
+        let mut every = 1usize;
+        while let Some(a) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .cloned()
+                    .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
+            };
+            match a.as_str() {
+                "--duration" => {
+                    let v = value("--duration")?;
+                    let d: f64 = v
+                        .parse()
+                        .map_err(|_| format!("--duration: expected seconds, got `{v}`"))?;
+                    if !(d.is_finite() && d > 0.0) {
+                        return Err(format!("--duration: expected a time > 0, got {d}"));
+                    }
+                    duration_s = Some(d);
+                }
+                "--out" => out = Some(value("--out")?),
+                "--every" => {
+                    let v = value("--every")?;
+                    every =
+                        v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
+                            format!("--every: expected an integer >= 1, got `{v}`")
+                        })?;
+                }
+                "-h" | "--help" => return Err(USAGE.to_string()),
+                s if s.starts_with("--") => return Err(format!("unknown option `{s}`\n{USAGE}")),
+                s => {
+                    if scenario.is_some() {
+                        return Err(format!("unexpected argument `{s}`\n{USAGE}"));
+                    }
+                    scenario = Some(s.to_string());
+                }
+            }
+        }
+        Ok(BatchArgs {
+            scenario: scenario.ok_or_else(|| format!("missing SCENARIO\n{USAGE}"))?,
+            duration_s,
+            out,
+            every,
+        })
+    }
+}
+
+/// `vessel-sim batch ...`: run and write the CSV. Errors are printable messages.
+pub fn main(args: &[String]) -> Result<(), String> {
+    let a = BatchArgs::parse(args)?;
+    let scenario = if a.scenario == "default" && !Path::new("default").exists() {
+        Scenario::embedded_default()
+    } else {
+        Scenario::from_file(Path::new(&a.scenario))
+    }
+    .map_err(|e| e.to_string())?;
+    let duration = a
+        .duration_s
+        .or(scenario.simulation.duration_s)
+        .ok_or_else(|| {
+            format!(
+                "no duration: give --duration or simulation.duration_s in {}",
+                scenario.origin
+            )
+        })?;
+    match &a.out {
+        Some(path) => {
+            let f =
+                std::fs::File::create(path).map_err(|e| format!("cannot create {path}: {e}"))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+            run(&scenario, duration, a.every, &mut w)?;
+            w.flush().map_err(|e| format!("writing {path}: {e}"))
+        }
+        None => {
+            let stdout = std::io::stdout();
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+            run(&scenario, duration, a.every, &mut w)?;
+            w.flush().map_err(|e| format!("writing stdout: {e}"))
+        }
+    }
+}
+
+/// Run `scenario` for `duration_s` and write CSV rows to `out`; returns the steps taken.
+pub fn run<W: Write>(
+    scenario: &Scenario,
+    duration_s: f64,
+    every: usize,
+    out: &mut W,
+) -> Result<u64, String> {
+    let mut sim = scenario.build_simulator().map_err(|e| e.to_string())?;
+    let mut timeline = Timeline::new(scenario);
+    let mut commands = scenario.initial_commands();
+    let io_err = |e: std::io::Error| format!("writing CSV: {e}");
+    out.write_all(header(&sim).as_bytes()).map_err(io_err)?;
+    write_row(out, sim.state(), &StepOutput::default()).map_err(io_err)?;
+    let h = sim.step_s();
+    let steps = (duration_s / h - 1e-9).ceil().max(0.0) as u64;
+    let every = every.max(1) as u64;
+    for k in 1..=steps {
+        timeline
+            .apply(sim.time_s(), &mut commands, &mut sim, scenario)
+            .map_err(|e| e.to_string())?;
+        sim.step(&commands).map_err(|e| e.to_string())?;
+        if k % every == 0 || k == steps {
+            write_row(out, sim.state(), sim.last_output()).map_err(io_err)?;
+        }
+    }
+    Ok(steps)
+}
+
+/// The CSV header line (with newline) for this simulator's thrusters.
+pub fn header(sim: &Simulator) -> String {
+    let mut cols: Vec<String> = [
+        "t", "N", "E", "D", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for t in sim.thrusters() {
+        for suffix in ["speed", "angle", "thrust"] {
+            cols.push(format!("{}_{suffix}", t.name));
+        }
+    }
+    for l in LOADS {
+        for d in DOF {
+            cols.push(format!("{l}_{d}"));
+        }
+    }
+    for c in [
+        "current_N",
+        "current_E",
+        "current_D",
+        "wind_N",
+        "wind_E",
+        "wind_D",
+        "wave_elevation",
+    ] {
+        cols.push(c.to_string());
+    }
+    let mut s = cols.join(",");
+    s.push('\n');
+    s
+}
+
+fn write_row<W: Write>(out: &mut W, s: &State, o: &StepOutput) -> std::io::Result<()> {
+    write!(out, "{}", s.time_s)?;
+    for v in s.eta.iter().chain(s.nu.iter()) {
+        write!(out, ",{v}")?;
+    }
+    for t in &s.thrusters {
+        write!(out, ",{},{},{}", t.speed, t.angle_rad, t.thrust_n)?;
+    }
+    let l = &o.loads;
+    for load in [
+        &l.wind,
+        &l.waves,
+        &l.drift,
+        &l.current,
+        &l.thrust,
+        &l.environment,
+    ] {
+        for v in load.iter() {
+            write!(out, ",{v}")?;
+        }
+    }
+    let e = &o.environment;
+    for v in e.current_ned_mps.iter().chain(e.wind_ned_mps.iter()) {
+        write!(out, ",{v}")?;
+    }
+    writeln!(out, ",{}", e.wave_elevation_m)
+}

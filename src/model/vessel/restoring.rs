@@ -4,6 +4,8 @@ use crate::model::kinematics::h_matrix;
 use crate::model::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Hydrostatics of one craft (the g(eta) on the left-hand side of eq. (2)).
+/// One value per vessel, read every stage: kept inline rather than boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Restoring {
     /// No restoring forces.

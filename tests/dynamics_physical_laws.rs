@@ -62,6 +62,8 @@ fn inertia_only(mut v: Vessel) -> Vessel {
     v.restoring = Restoring::None;
     v.extra_weights = ExtraWeights::default();
     v.attitude = AttitudeRepresentation::Quaternion;
+    // The full C_A of Theorem 1 (REMUS's file neglects its Munk moments).
+    v.c_a_keep = None;
     v
 }
 

@@ -28,6 +28,10 @@ rigid_body:
 added_mass:
   # Lamb's k-factors of the spheroid: [m k1, m k2, m k2, 0.3 Ix, k' Iy, k' Iy].
   diagonal: [0.8389085933377652, 29.43763661573727, 29.43763661573727, 0.03360482392879167, 3.4262101147236135, 3.4262101147236135]
+  # As PVS: the Munk moments (pitch from u and w, yaw from u and v) are neglected, with
+  # their transposes so that C_A stays skew-symmetric. A finless torpedo hull is
+  # directionally unstable; PVS's fins and this choice keep the model usable.
+  neglect_coriolis: [[5, 1], [5, 3], [6, 1], [6, 2]]
 
 damping:
   # PVS's low-speed linear damping: M11/20 s, M22/20 s, M33/20 s, 2 (0.3) w_roll M44,

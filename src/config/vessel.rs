@@ -17,6 +17,7 @@
 //!   coriolis: linear_velocity_independent   # (8), default | lagrangian (7)
 //! added_mass:                      # M_A, positive (= -X_udot, ...), about CO
 //!   matrix: [[6 x 6]]              # or  diagonal: [6]
+//!   neglect_coriolis: [[5, 1]]     # C_A entries [row, col] (1-based) set to 0, with transposes
 //! damping:
 //!   linear: [[6 x 6]]              # or  linear_diagonal: [6]
 //!   quadratic_diagonal: [6]        # load -d_i |nu_r,i| nu_r,i
@@ -142,6 +143,10 @@ pub struct AddedMassConfig {
     pub matrix: Option<Vec<Vec<f64>>>,
     #[serde(default)]
     pub diagonal: Option<[f64; 6]>,
+    /// C_A entries [row, col] (1-based, as in Fossen's books) to neglect, with their
+    /// transposes: e.g. the Munk moments [[5, 1], [5, 3], [6, 1], [6, 2]].
+    #[serde(default)]
+    pub neglect_coriolis: Vec<[usize; 2]>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
@@ -595,7 +600,7 @@ impl VesselConfig {
             AttitudeKind::Euler => AttitudeRepresentation::Euler,
             AttitudeKind::Quaternion => AttitudeRepresentation::Quaternion,
         };
-        let vessel = Vessel::new(
+        let mut vessel = Vessel::new(
             &self.name, rigid_body, m_a, damping, restoring, extra, attitude,
         )
         .map_err(|e| {
@@ -604,6 +609,17 @@ impl VesselConfig {
                 format!("{e}: the mass matrix must be symmetric positive definite"),
             )
         })?;
+        let mut neglect = Vec::with_capacity(self.added_mass.neglect_coriolis.len());
+        for (k, &[i, j]) in self.added_mass.neglect_coriolis.iter().enumerate() {
+            if !(1..=6).contains(&i) || !(1..=6).contains(&j) {
+                return Err(err(
+                    &format!("added_mass.neglect_coriolis[{k}]"),
+                    format!("expected [row, col] with 1 <= row, col <= 6, got [{i}, {j}]"),
+                ));
+            }
+            neglect.push((i - 1, j - 1));
+        }
+        vessel.neglect_c_a_terms(&neglect);
 
         // Thrusters.
         let mut thrusters = Vec::with_capacity(self.thrusters.len());

@@ -140,7 +140,8 @@ struct ThrusterStep {
     command: f64,
     angle0: f64,
     angle_command: f64,
-    /// exp(-t/T) at h/2 and h.
+    /// exp(-t/T) at 0, h/2 and h (all 0 for T = 0: the speed jumps to its command).
+    decay_start: f64,
     decay_mid: f64,
     decay_end: f64,
 }
@@ -180,6 +181,7 @@ impl Simulator {
             quaternion_from_euler(initial.eta[3], initial.eta[4], initial.eta[5]);
         let mut thruster_steps = vec![ThrusterStep::default(); thrusters.len()];
         for (ts, th) in thruster_steps.iter_mut().zip(&thrusters) {
+            ts.decay_start = th.speed_decay(0.0);
             ts.decay_mid = th.speed_decay(0.5 * step_s);
             ts.decay_end = th.speed_decay(step_s);
         }
@@ -473,7 +475,7 @@ fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h
     let mut tau = Vector6::zeros();
     for (th, ts) in thrusters.iter().zip(steps) {
         let decay = match stage {
-            Stage::Start => 1.0,
+            Stage::Start => ts.decay_start,
             Stage::Mid => ts.decay_mid,
             Stage::End => ts.decay_end,
         };

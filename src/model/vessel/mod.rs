@@ -55,6 +55,10 @@ pub struct Vessel {
     pub restoring: Restoring,
     pub extra_weights: ExtraWeights,
     pub attitude: AttitudeRepresentation,
+    /// Entries of C_A(nu_r) kept (1) or neglected (0), symmetric so that C_A stays
+    /// skew-symmetric; None keeps all. Fossen's PVS REMUS neglects the Munk moments
+    /// (C_A rows 5-6 against u, v, w) that its fins would otherwise have to balance.
+    pub c_a_keep: Option<Matrix6>,
 }
 
 impl Vessel {
@@ -81,18 +85,45 @@ impl Vessel {
             restoring,
             extra_weights,
             attitude,
+            c_a_keep: None,
         })
+    }
+
+    /// Neglect the C_A entries (row, col) listed, and their transposes (0-based).
+    pub fn neglect_c_a_terms(&mut self, entries: &[(usize, usize)]) {
+        if entries.is_empty() {
+            self.c_a_keep = None;
+            return;
+        }
+        let mut keep = Matrix6::repeat(1.0);
+        for &(i, j) in entries {
+            keep[(i, j)] = 0.0;
+            keep[(j, i)] = 0.0;
+        }
+        self.c_a_keep = Some(keep);
     }
 
     /// C_A(nu_r) by Theorem 1.
     pub fn c_a(&self, nu_r: &Vector6) -> Matrix6 {
-        m2c(&self.m_a, nu_r)
+        match &self.c_a_keep {
+            None => m2c(&self.m_a, nu_r),
+            Some(keep) => m2c(&self.m_a, nu_r).component_mul(keep),
+        }
+    }
+
+    /// C_A(nu_r) nu_r.
+    #[inline]
+    pub fn c_a_force(&self, nu_r: &Vector6) -> Vector6 {
+        match &self.c_a_keep {
+            None => m2c_times(&self.m_a, nu_r),
+            Some(_) => self.c_a(nu_r) * nu_r,
+        }
     }
 
     /// The hydrodynamic load at relative velocity nu_r: -C_A(nu_r) nu_r - D(nu_r) nu_r.
     #[inline]
     pub fn hydrodynamic_load(&self, nu_r: &Vector6) -> Vector6 {
-        self.damping.load(nu_r) - m2c_times(&self.m_a, nu_r)
+        self.damping.load(nu_r) - self.c_a_force(nu_r)
     }
 
     /// g(eta) including the extra weights (left-hand side sign).

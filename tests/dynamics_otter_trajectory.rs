@@ -85,3 +85,52 @@ fn otter_reaches_pvs_steady_speed_and_distance() {
     // Shaft speeds reached their command.
     assert!((s.thrusters[0].speed - 100.0).abs() < 1e-6);
 }
+
+/// The Otter with its payload inside the hydrostatic balance (`otter_consistent`) has
+/// thrust = drag at 2 k n^2 / X_u: the steady surge speed of MSS's otter.m run
+/// (../shared/data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv), a model that
+/// differs from PVS in added mass and inertia but not in surge thrust and damping.
+/// With its propellers stopped it stays where it is.
+#[test]
+fn consistent_otter_reaches_mss_steady_speed_and_rests_when_stopped() {
+    let path = shared_dir().join("data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let iu = header.iter().position(|h| *h == "u").unwrap();
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let u_mss = last[iu];
+    for (speed, expect) in [(100.0, Some(u_mss)), (0.0, None)] {
+        let loaded = VesselConfig::from_catalogue("otter_consistent")
+            .unwrap()
+            .unwrap();
+        let mut sim = Simulator::new(
+            loaded.vessel,
+            loaded.thrusters,
+            Environment::calm(),
+            State::at_rest(),
+            0.02,
+        );
+        let c = Commands {
+            thruster_speed: vec![speed, speed],
+            ..Default::default()
+        };
+        for _ in 0..6000 {
+            sim.step(&c).unwrap();
+        }
+        let s = sim.state();
+        match expect {
+            Some(u_ref) => assert!(
+                (s.nu[0] - u_ref).abs() < 0.005 * u_ref,
+                "u {} vs MSS {u_ref}",
+                s.nu[0]
+            ),
+            None => assert!(s.nu.norm() < 1e-12 && s.eta.norm() < 1e-12, "{:?}", s.eta),
+        }
+    }
+}

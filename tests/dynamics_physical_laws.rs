@@ -221,3 +221,71 @@ fn theorem_2_relative_velocity_form_gives_the_same_trajectory() {
         );
     }
 }
+
+/// Neglected C_A entries (REMUS): the fast product equals the masked matrix times nu_r,
+/// and the masked C_A is still skew-symmetric.
+#[test]
+fn neglected_added_mass_coriolis_terms() {
+    let v = catalogue("remus100").vessel;
+    assert!(v.c_a_keep.is_some());
+    let mut rng = Rng::new(3);
+    for _ in 0..100 {
+        let nu_r = random6(&mut rng, [2.0, 0.5, 0.5, 0.5, 0.5, 0.5]);
+        let c = v.c_a(&nu_r);
+        assert!((c + c.transpose()).abs().max() <= 1e-14 * c.abs().max());
+        assert_eq!(c[(4, 0)], 0.0);
+        assert_eq!(c[(0, 5)], 0.0);
+        let f = v.c_a_force(&nu_r);
+        assert!(
+            (f - c * nu_r).abs().max() <= 1e-13 * c.abs().max() * nu_r.abs().max(),
+            "{:?} vs {:?}",
+            f,
+            c * nu_r
+        );
+    }
+}
+
+/// A free-floating craft in a uniform current ends up drifting with it (nu_r -> 0), and
+/// the reported current load points along the current while it is still at rest.
+/// (PVS's Otter, `otter`, does not: its separate payload weight propels it when trimmed;
+/// see config/vessels/otter_consistent.yaml.)
+#[test]
+fn free_craft_drifts_with_the_current() {
+    let v = catalogue("otter_consistent").vessel;
+    let current_ned = Vector3::new(0.3, 0.4, 0.0);
+    // Heading 30 deg: the current is not along a body axis.
+    let eta0 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 30f64.to_radians());
+    let mut sim = Simulator::new(
+        v,
+        vec![],
+        Environment::calm(),
+        State::new(eta0, Vector6::zeros()),
+        0.02,
+    );
+    let sample = EnvironmentSample {
+        current_ned_mps: current_ned,
+        ..Default::default()
+    };
+    let out = sim
+        .step_with_sample(&Commands::default(), sample.clone())
+        .unwrap();
+    let rot = rotation_zyx(0.0, 0.0, 30f64.to_radians());
+    let f_ned = rot * out.loads.current.fixed_rows::<3>(0);
+    assert!(
+        f_ned.dot(&current_ned) > 0.9 * f_ned.norm() * current_ned.norm(),
+        "{f_ned:?}"
+    );
+    assert_eq!(out.loads.environment, out.loads.current);
+    for _ in 0..15_000 {
+        sim.step_with_sample(&Commands::default(), sample.clone())
+            .unwrap();
+    }
+    let s = sim.state();
+    let r = rotation_zyx(s.eta[3], s.eta[4], s.eta[5]);
+    let v_ned = r * s.nu.fixed_rows::<3>(0);
+    assert!(
+        (v_ned - current_ned).norm() < 1e-3,
+        "drift {v_ned:?} vs current {current_ned:?}"
+    );
+    assert!(s.nu.fixed_rows::<3>(3).norm() < 1e-6);
+}

@@ -54,6 +54,10 @@ use crate::model::{Matrix3, Matrix6, Vector3, Vector6};
 /// The vessel catalogue, embedded so the binary runs from anywhere.
 pub const CATALOGUE: &[(&str, &str)] = &[
     ("otter", include_str!("../../config/vessels/otter.yaml")),
+    (
+        "otter_consistent",
+        include_str!("../../config/vessels/otter_consistent.yaml"),
+    ),
     ("supply", include_str!("../../config/vessels/supply.yaml")),
     (
         "remus100",

@@ -58,6 +58,38 @@ pub fn t_zyx(phi: f64, theta: f64) -> Matrix3 {
     )
 }
 
+/// R(Theta) and T(Theta) from one evaluation of the sines and cosines.
+#[inline]
+pub fn rotation_and_t_zyx(phi: f64, theta: f64, psi: f64) -> (Matrix3, Matrix3) {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (spsi, cpsi) = psi.sin_cos();
+    let r = Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    );
+    let tth = sth / cth;
+    let t = Matrix3::new(
+        1.0,
+        sphi * tth,
+        cphi * tth,
+        0.0,
+        cphi,
+        -sphi,
+        0.0,
+        sphi / cth,
+        cphi / cth,
+    );
+    (r, t)
+}
+
 /// J(eta) = blockdiag(R, T), eq. (1).
 pub fn j_matrix(eta: &Vector6) -> Matrix6 {
     let mut j = Matrix6::zeros();
@@ -168,6 +200,9 @@ mod tests {
         let (phi, theta, psi) = (0.3, -0.7, 2.5);
         let q = quaternion_from_euler(phi, theta, psi);
         let r1 = rotation_zyx(phi, theta, psi);
+        let (r3, t3) = rotation_and_t_zyx(phi, theta, psi);
+        assert_eq!(r1, r3);
+        assert_eq!(t_zyx(phi, theta), t3);
         let r2 = rotation_from_quaternion(&q);
         assert!((r1 - r2).abs().max() < 1e-14);
         let e = euler_from_quaternion(&q);

@@ -22,11 +22,11 @@ use nalgebra::SVector;
 use super::environment::{Environment, EnvironmentSample};
 use super::integrator::{self, Method, Stage};
 use super::kinematics::{
-    euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_from_quaternion,
-    rotation_zyx, t_zyx,
+    euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_and_t_zyx,
+    rotation_from_quaternion, rotation_zyx,
 };
 use super::thrusters::Thruster;
-use super::vessel::{current_in_body, AttitudeRepresentation, Vessel};
+use super::vessel::{current_in_body, AttitudeRepresentation, Restoring, Vessel};
 use super::{Matrix3, Vector6};
 
 /// The full simulated state at one instant.
@@ -343,11 +343,18 @@ impl Simulator {
             environment: Vector6::zeros(),
         };
 
+        // Only a surface G matrix reads eta's angles; in quaternion mode they cost an
+        // asin and two atan2 per stage, so they are computed only when needed.
+        let needs_angles = matches!(vessel.restoring, Restoring::Surface { .. });
         let rhs = |stage: Stage, x: &X| -> X {
-            let rot = attitude_rotation(x, quaternion);
+            let (rot, t_euler) = if quaternion {
+                (attitude_rotation(x, true), Matrix3::zeros())
+            } else {
+                rotation_and_t_zyx(x[3], x[4], x[5])
+            };
             let nu = x.fixed_rows::<6>(7).into_owned();
             let omega = nu.fixed_rows::<3>(3).into_owned();
-            let eta = eta_of(x, quaternion, &rot);
+            let eta = eta_of(x, quaternion, needs_angles, &rot);
             let (nu_c, nu_c_dot) = current_in_body(&rot, &current_ned, &omega);
             let tau = tau_held + thruster_load(thrusters, steps, stage, h);
             let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
@@ -359,7 +366,7 @@ impl Simulator {
                 dx.fixed_rows_mut::<4>(3)
                     .copy_from_slice(&quaternion_dot(&q, &omega));
             } else {
-                let a = t_zyx(x[3], x[4]) * omega;
+                let a = t_euler * omega;
                 dx.fixed_rows_mut::<3>(3).copy_from(&a);
             }
             dx.fixed_rows_mut::<6>(7).copy_from(&nu_dot);
@@ -454,18 +461,21 @@ fn attitude_rotation(x: &X, quaternion: bool) -> Matrix3 {
     }
 }
 
-/// eta for the restoring term. In quaternion mode the angles are only needed by a
-/// surface G matrix; underwater restoring uses R alone.
+/// eta for the restoring term: in Euler mode x's own angles; in quaternion mode the
+/// angles recovered from R if `needs_angles` (a surface G matrix), else zero (underwater
+/// restoring reads R alone).
 #[inline]
-fn eta_of(x: &X, quaternion: bool, rot: &Matrix3) -> Vector6 {
-    if quaternion {
+fn eta_of(x: &X, quaternion: bool, needs_angles: bool, rot: &Matrix3) -> Vector6 {
+    if !quaternion {
+        Vector6::new(x[0], x[1], x[2], x[3], x[4], x[5])
+    } else if needs_angles {
         // phi, theta, psi from R (zyx).
         let theta = (-rot[(2, 0)]).clamp(-1.0, 1.0).asin();
         let phi = rot[(2, 1)].atan2(rot[(2, 2)]);
         let psi = rot[(1, 0)].atan2(rot[(0, 0)]);
         Vector6::new(x[0], x[1], x[2], phi, theta, psi)
     } else {
-        Vector6::new(x[0], x[1], x[2], x[3], x[4], x[5])
+        Vector6::new(x[0], x[1], x[2], 0.0, 0.0, 0.0)
     }
 }
 

@@ -59,6 +59,8 @@ pub struct Vessel {
     /// skew-symmetric; None keeps all. Fossen's PVS REMUS neglects the Munk moments
     /// (C_A rows 5-6 against u, v, w) that its fins would otherwise have to balance.
     pub c_a_keep: Option<Matrix6>,
+    /// The neglected entries as a list (both (i, j) and (j, i)), for the fast product.
+    c_a_neglected: Vec<(usize, usize)>,
 }
 
 impl Vessel {
@@ -86,11 +88,13 @@ impl Vessel {
             extra_weights,
             attitude,
             c_a_keep: None,
+            c_a_neglected: Vec::new(),
         })
     }
 
     /// Neglect the C_A entries (row, col) listed, and their transposes (0-based).
     pub fn neglect_c_a_terms(&mut self, entries: &[(usize, usize)]) {
+        self.c_a_neglected.clear();
         if entries.is_empty() {
             self.c_a_keep = None;
             return;
@@ -99,6 +103,13 @@ impl Vessel {
         for &(i, j) in entries {
             keep[(i, j)] = 0.0;
             keep[(j, i)] = 0.0;
+        }
+        for i in 0..6 {
+            for j in 0..6 {
+                if keep[(i, j)] == 0.0 {
+                    self.c_a_neglected.push((i, j));
+                }
+            }
         }
         self.c_a_keep = Some(keep);
     }
@@ -114,10 +125,18 @@ impl Vessel {
     /// C_A(nu_r) nu_r.
     #[inline]
     pub fn c_a_force(&self, nu_r: &Vector6) -> Vector6 {
-        match &self.c_a_keep {
-            None => m2c_times(&self.m_a, nu_r),
-            Some(_) => self.c_a(nu_r) * nu_r,
+        if self.c_a_keep.is_none() {
+            return m2c_times(&self.m_a, nu_r);
         }
+        // The full product minus the neglected entries' share.
+        let p = self.m_a * nu_r;
+        let p1 = p.fixed_rows::<3>(0).into_owned();
+        let p2 = p.fixed_rows::<3>(3).into_owned();
+        let mut f = m2c_times(&self.m_a, nu_r);
+        for &(i, j) in &self.c_a_neglected {
+            f[i] -= m2c_entry(&p1, &p2, i, j) * nu_r[j];
+        }
+        f
     }
 
     /// The hydrodynamic load at relative velocity nu_r: -C_A(nu_r) nu_r - D(nu_r) nu_r.
@@ -171,6 +190,26 @@ impl Vessel {
     /// Kinetic energy 1/2 nu^T M nu, J (with nu the velocity the mass matrix sees).
     pub fn kinetic_energy_j(&self, nu: &Vector6) -> f64 {
         0.5 * nu.dot(&(self.m * nu))
+    }
+}
+
+/// Entry (i, j) of Theorem 1's C = [[0, -S(p1)], [-S(p1), -S(p2)]].
+#[inline]
+fn m2c_entry(p1: &Vector3, p2: &Vector3, i: usize, j: usize) -> f64 {
+    // -S(a)[r][c]: [[0, a3, -a2], [-a3, 0, a1], [a2, -a1, 0]].
+    let neg_skew = |a: &Vector3, r: usize, c: usize| match (r, c) {
+        (0, 1) => a.z,
+        (0, 2) => -a.y,
+        (1, 0) => -a.z,
+        (1, 2) => a.x,
+        (2, 0) => a.y,
+        (2, 1) => -a.x,
+        _ => 0.0,
+    };
+    match (i < 3, j < 3) {
+        (true, true) => 0.0,
+        (false, false) => neg_skew(p2, i - 3, j - 3),
+        _ => neg_skew(p1, i % 3, j % 3),
     }
 }
 

@@ -123,10 +123,17 @@ fn embedded_default_scenario_and_catalogue() {
     assert_eq!(s.origin, "<embedded default scenario>");
     assert_eq!(s.vessel_name(), "otter");
     assert!(!s.timeline.is_empty());
-    for f in ["default.yaml", "otter_pvs_step.yaml"] {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("config/scenarios")
-            .join(f);
-        Scenario::from_file(&p).unwrap();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/scenarios");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "yaml") {
+            let s = Scenario::from_file(&p).unwrap_or_else(|e| panic!("{e}"));
+            // Each runs a few seconds without fault.
+            let mut buf = Vec::new();
+            vessel_sim::io::batch::run(&s, 5.0, 10, &mut buf).unwrap();
+            n += 1;
+        }
     }
+    assert!(n >= 4);
 }

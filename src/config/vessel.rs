@@ -65,6 +65,9 @@ pub const CATALOGUE: &[(&str, &str)] = &[
     ),
 ];
 
+/// The folder the catalogue was embedded from (base for relative paths in it).
+pub const CATALOGUE_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/config/vessels");
+
 /// The YAML text of a catalogue vessel.
 pub fn catalogue(name: &str) -> Option<&'static str> {
     CATALOGUE.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
@@ -315,13 +318,15 @@ impl VesselConfig {
         Self::from_yaml_str(&text, &origin, &base)
     }
 
-    /// A catalogue vessel by name (`otter`, `supply`, `remus100`).
+    /// A catalogue vessel by name (`otter`, `otter_consistent`, `supply`, `remus100`).
+    /// Relative paths inside it (e.g. RAO files) are taken from the source tree's
+    /// config/vessels folder, as built.
     pub fn from_catalogue(name: &str) -> Option<Result<LoadedVessel, ConfigError>> {
         catalogue(name).map(|text| {
             Self::from_yaml_str(
                 text,
                 &format!("config/vessels/{name}.yaml (catalogue)"),
-                Path::new("config/vessels"),
+                Path::new(CATALOGUE_DIR),
             )
         })
     }

@@ -34,11 +34,14 @@ use super::{Matrix3, Vector6};
 pub struct State {
     /// Simulation time, s.
     pub time_s: f64,
-    /// eta = [N, E, D (m), phi, theta, psi (rad)], NED, zyx Euler angles.
+    /// eta = [N, E, D (m), phi, theta, psi (rad)], NED, zyx Euler angles. For Euler-angle
+    /// vessels psi is integrated, not wrapped (it keeps growing in a steady turn); for
+    /// quaternion vessels the angles are read from the quaternion (psi in (-pi, pi]).
     pub eta: Vector6,
     /// nu = [u, v, w (m/s), p, q, r (rad/s)], BODY (FRD) about CO.
     pub nu: Vector6,
-    /// d(nu)/dt from the last step, BODY, m/s^2 and rad/s^2.
+    /// d(nu)/dt over the last step (the RK4 mean slope, (nu_k+1 - nu_k)/h), BODY,
+    /// m/s^2 and rad/s^2.
     pub nu_dot: Vector6,
     /// Attitude as a unit quaternion body->NED [w, x, y, z]; kept in step with eta's angles.
     pub attitude_wxyz: [f64; 4],
@@ -88,7 +91,9 @@ pub struct Commands {
     pub thruster_angle_rad: Vec<f64>,
 }
 
-/// The loads that produced a step, all in BODY at CO, [N, N, N, N m, N m, N m].
+/// The loads that produced a step, all in BODY at CO, [N, N, N, N m, N m, N m], evaluated
+/// once at the step's start state (the environment's are held over the step; thrust
+/// and current vary inside it with the stages, these are their start values).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Loads {
     pub wind: Vector6,
@@ -98,7 +103,7 @@ pub struct Loads {
     pub drift: Vector6,
     /// The current's share of the hydrodynamic load: hydro(nu_r) - hydro(nu).
     pub current: Vector6,
-    /// What the thrusters and the direct tau command delivered.
+    /// What the thrusters and the direct tau command delivered (sum_i [d_i; r_i x d_i] f_i + tau).
     pub thrust: Vector6,
     /// wind + waves + drift + current.
     pub environment: Vector6,
@@ -155,6 +160,9 @@ pub struct Simulator {
     state: State,
     initial: State,
     step_s: f64,
+    /// time_s = epoch_s + steps * step_s: exact multiples of the step, no accumulated sum.
+    epoch_s: f64,
+    steps: u64,
     method: Method,
     output: StepOutput,
 }
@@ -194,6 +202,8 @@ impl Simulator {
             thrusters,
             thruster_steps,
             environment,
+            epoch_s: initial.time_s,
+            steps: 0,
             state: initial.clone(),
             initial,
             step_s,
@@ -225,6 +235,8 @@ impl Simulator {
     /// Set the clock (e.g. to follow a ROS clock); the state is unchanged.
     pub fn set_time_s(&mut self, time_s: f64) {
         self.state.time_s = time_s;
+        self.epoch_s = time_s;
+        self.steps = 0;
     }
     /// Back to the initial eta, nu and actuator states; time is kept (clocks stay monotonic).
     pub fn reset_state(&mut self) {
@@ -234,6 +246,8 @@ impl Simulator {
     }
     /// Replace the whole state (time included); thrusters are resized to the vessel's.
     pub fn set_state(&mut self, state: State) {
+        self.epoch_s = state.time_s;
+        self.steps = 0;
         self.state = state;
         self.state
             .thrusters
@@ -394,8 +408,9 @@ impl Simulator {
         }
 
         // Commit.
+        self.steps += 1;
         let st = &mut self.state;
-        st.time_s += h;
+        st.time_s = self.epoch_s + self.steps as f64 * h;
         st.eta[0] = x1[0];
         st.eta[1] = x1[1];
         st.eta[2] = x1[2];

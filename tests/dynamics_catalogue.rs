@@ -236,3 +236,33 @@ fn remus_reaches_its_rated_speed_and_runs_straight() {
     // A small initial yaw rate dies out: the model is directionally stable.
     assert!(s.nu[5].abs() < 1e-4 && s.eta[4].abs() < 1e-2);
 }
+
+/// The same loop with Euler angles is stopped before pitch reaches 90 deg, with a
+/// message that names the cure, and the state is kept finite.
+#[test]
+fn euler_attitude_refuses_the_vertical() {
+    let loaded = catalogue("remus100");
+    let mut v = loaded.vessel.clone();
+    v.attitude = AttitudeRepresentation::Euler;
+    let mut sim = Simulator::new(
+        v,
+        loaded.thrusters.clone(),
+        Environment::calm(),
+        State::new(
+            Vector6::new(0.0, 0.0, 20.0, 0.0, 0.0, 0.0),
+            Vector6::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0),
+        ),
+        0.01,
+    );
+    let c = Commands {
+        tau_body: Vector6::new(0.0, 0.0, 0.0, 0.0, 12.0, 0.0),
+        thruster_speed: vec![150.0],
+        ..Default::default()
+    };
+    let err = (0..3000)
+        .find_map(|_| sim.step(&c).err())
+        .expect("must stop");
+    assert!(err.to_string().contains("attitude: quaternion"), "{err}");
+    assert!(sim.state().eta.iter().all(|x| x.is_finite()));
+    assert!(sim.state().eta[4].abs() <= 89f64.to_radians());
+}

@@ -62,8 +62,6 @@ fn inertia_only(mut v: Vessel) -> Vessel {
     v.restoring = Restoring::None;
     v.extra_weights = ExtraWeights::default();
     v.attitude = AttitudeRepresentation::Quaternion;
-    // The full C_A of Theorem 1 (REMUS's file neglects its Munk moments).
-    v.c_a_keep = None;
     v
 }
 
@@ -73,13 +71,12 @@ fn kinetic_energy_is_conserved_without_damping_restoring_or_forces() {
         let v = inertia_only(catalogue(name).vessel);
         let nu0 = match name {
             "supply" => Vector6::new(3.0, 1.0, 0.2, 0.02, 0.01, 0.03),
-            // Free of damping, the Munk moment tumbles a torpedo: keep its rates moderate.
-            "remus100" => Vector6::new(1.0, 0.05, 0.05, 0.1, 0.05, 0.05),
+            "remus100" => Vector6::new(1.5, 0.2, 0.1, 0.3, 0.1, 0.2),
             _ => Vector6::new(1.5, 0.4, 0.2, 0.3, -0.2, 0.5),
         };
         let e0 = v.kinetic_energy_j(&nu0);
-        // The small REMUS spins fastest: a smaller step for it.
-        let h = if name == "remus100" { 0.002 } else { 0.005 };
+        // The Otter turns fastest relative to its size: a smaller step for it.
+        let h = if name == "otter" { 0.005 } else { 0.01 };
         let mut sim = Simulator::new(
             v.clone(),
             vec![],

@@ -139,6 +139,8 @@ fn thrust_table_interpolates_and_failures_cut_thrust() {
     };
     sim.step(&c).unwrap();
     assert!((sim.last_output().loads.thrust[0] - 65.0).abs() < 1e-12);
+    assert_eq!(sim.thruster_index("jet"), Some(0));
+    assert_eq!(sim.thruster_index("nope"), None);
     assert!(sim.set_thruster_failed(0, true));
     assert!(!sim.set_thruster_failed(1, true));
     sim.step(&c).unwrap();

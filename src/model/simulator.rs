@@ -263,6 +263,10 @@ impl Simulator {
     pub fn thrusters(&self) -> &[Thruster] {
         &self.thrusters
     }
+    /// The index of the thruster called `name` (vessel file order).
+    pub fn thruster_index(&self, name: &str) -> Option<usize> {
+        self.thrusters.iter().position(|t| t.name == name)
+    }
     /// Mark thruster `index` failed (no thrust, shaft spins down) or restore it.
     /// Returns false if there is no such thruster.
     pub fn set_thruster_failed(&mut self, index: usize, failed: bool) -> bool {
@@ -400,6 +404,17 @@ impl Simulator {
                 what: format!("state component {} ({}) after a step", i, X_NAMES[i]),
             });
         }
+        // Euler angles are singular at pitch +-90 deg (T has 1/cos(theta)): stop before
+        // the rates blow up and say what to do.
+        if !quaternion && x1[4].abs() > EULER_PITCH_LIMIT_RAD {
+            return Err(SimError::NonFinite {
+                time_s: self.state.time_s,
+                what: format!(
+                    "pitch reached {:.2} deg, where zyx Euler angles are singular; give the vessel `attitude: quaternion`",
+                    x1[4].to_degrees()
+                ),
+            });
+        }
         if !loads_finite(&loads) {
             return Err(SimError::NonFinite {
                 time_s: self.state.time_s,
@@ -446,6 +461,9 @@ impl Simulator {
         Ok(&self.output)
     }
 }
+
+/// |theta| beyond which an Euler-angle vessel is stopped (89 deg).
+const EULER_PITCH_LIMIT_RAD: f64 = 89.0 * std::f64::consts::PI / 180.0;
 
 const X_NAMES: [&str; 13] = [
     "N",

@@ -59,7 +59,7 @@ fn missing_field() {
     let e = load(&text).unwrap_err();
     assert_eq!(e.key_path, "rigid_body");
     assert!(e.message.contains("missing field `mass_kg`"), "{e}");
-    assert!(e.line.is_some(), "{e}");
+    assert_eq!(e.line, Some(line_of(&text, "rigid_body:")), "{e}");
 }
 
 #[test]

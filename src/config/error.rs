@@ -59,11 +59,16 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = clean_path(&e.path().to_string());
         let inner = e.into_inner();
-        let line = inner
-            .location()
-            .map(|l| l.line())
-            .or_else(|| locate_line(text, &path));
         let msg = strip_path_prefix(&strip_location(&inner.to_string()), &path);
+        // A missing field is reported at the mapping that lacks it (serde_yaml points
+        // at the mapping's first entry, often below its comments).
+        let line = if msg.starts_with("missing field") && !path.is_empty() {
+            locate_line(text, &path)
+        } else {
+            None
+        }
+        .or_else(|| inner.location().map(|l| l.line()))
+        .or_else(|| locate_line(text, &path));
         ConfigError::new(origin, line, &path, msg)
     })
 }

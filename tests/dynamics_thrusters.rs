@@ -187,3 +187,12 @@ fn non_finite_state_is_refused_and_reset_keeps_the_clock() {
     assert_eq!(sim.state().nu, Vector6::zeros());
     assert_eq!(sim.state().thrusters[0].speed, 0.0);
 }
+
+/// The ROS node moves the simulator into a tokio task and shares the scenario.
+#[test]
+fn simulator_is_send_and_scenario_is_send_sync() {
+    fn send<T: Send>() {}
+    fn send_sync<T: Send + Sync>() {}
+    send::<Simulator>();
+    send_sync::<vessel_sim::config::scenario::Scenario>();
+}

@@ -34,7 +34,14 @@
 //!     time_constant_s: 0.1
 //!     speed_min: -101.7
 //!     speed_max: 103.9              # rad/s
+//! wind: {...}                      # optional, config::environment::VesselWindConfig
+//! waves: {...}                     # optional, config::rao_files::VesselWaveConfig (RAO files)
 //! ```
+//! Checked on loading: positive mass, symmetric positive definite inertia, symmetric
+//! M_A (to 1e-6 of its largest entry), M = M_RB + M_A positive definite, a dissipative
+//! linear damping matrix, non-negative quadratic coefficients, symmetric G, sizes of
+//! every matrix, unique thruster names, one direction or azimuth and one thrust curve
+//! per thruster, speed_min <= 0 <= speed_max.
 
 use std::path::{Path, PathBuf};
 

@@ -49,8 +49,9 @@ pub enum StripRule {
 /// Y = -1/2 rho T Cd_2D int |v_r + x r| (v_r + x r) dx, N = the same with an extra x.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CrossFlowDrag {
-    /// 1/2 rho T Cd_2D, kg/m^2... times dx: the weight of each station, kg/m.
+    /// Station positions along the hull, m (from CO, x forward).
     station_x_m: Vec<f64>,
+    /// 1/2 rho T Cd_2D dx of each station, kg/m: its drag is weight |v_x| v_x.
     station_weight: Vec<f64>,
 }
 

@@ -81,6 +81,10 @@ pub struct ThrusterState {
 }
 
 /// Commands that apply over one step; the newest received before the tick.
+/// Missing entries (vectors shorter than the thruster list) mean speed 0 and the azimuth
+/// angle held; extra entries are ignored. Speed commands are saturated to the thruster's
+/// [speed_min, speed_max]; a non-finite speed command counts as 0 and a non-finite angle
+/// command holds the angle. A non-finite `tau_body` makes the step fail (`SimError`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Commands {
     /// Direct generalized force tau in BODY at CO: [X, Y, Z (N), K, M, N (N m)].

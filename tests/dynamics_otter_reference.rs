@@ -27,6 +27,7 @@ fn mass_damping_and_restoring_matrices() {
         ("D_linear", v.damping.linear, mat6(&r["D_linear"])),
     ] {
         let e = rel_err(&ours, &theirs);
+        println!("{name}: relative error {e:e}");
         assert!(e < TOL, "{name}: relative error {e:e}");
     }
     let Restoring::Surface { g } = v.restoring else {
@@ -44,6 +45,7 @@ fn coriolis_matrices_at_the_test_velocity() {
     let nu_r = vec6(&r["test_nu_r"]);
     let c_rb = v.rigid_body.c_rb(&nu);
     let e = rel_err(&c_rb, &mat6(key(&r, "C_RB_linear_velocity_independent")));
+    println!("C_RB (8): {e:e}");
     assert!(e < TOL, "C_RB (8): {e:e}");
     let e = rel_err(
         &m2c(&v.rigid_body.m_rb, &nu),
@@ -51,6 +53,7 @@ fn coriolis_matrices_at_the_test_velocity() {
     );
     assert!(e < TOL, "C_RB (7): {e:e}");
     let e = rel_err(&v.c_a(&nu_r), &mat6(key(&r, "m2c(M_A, test_nu_r)")));
+    println!("C_A(nu_r): {e:e}");
     assert!(e < TOL, "C_A(nu_r): {e:e}");
     let e = rel_err(&v.c_a(&nu), &mat6(&r["m2c(M_A, test_nu)"]));
     assert!(e < TOL, "C_A(nu): {e:e}");
@@ -76,6 +79,7 @@ fn cross_flow_drag_and_hoerner() {
     let tau = v.damping.cross_flow.as_ref().unwrap().force(&nu_r);
     let reference = vec6(&r["crossFlowDrag(L, B_pont, T, test_nu_r)"]);
     let e = rel_err(&tau, &reference);
+    println!("cross-flow drag: relative error {e:e}");
     assert!(e < TOL, "cross-flow drag {tau:?} vs {reference:?}: {e:e}");
 }
 
@@ -131,6 +135,7 @@ fn one_step_derivative() {
     let expected = vec6(key(&r["one_step"], "nu_dot")) + (nu_c_dot - dnu_c_pvs);
     for i in 0..6 {
         let e = (nu_dot[i] - expected[i]).abs() / expected[i].abs();
+        println!("nu_dot[{i}]: relative error {e:e}");
         assert!(
             e < TOL,
             "nu_dot[{i}] = {} vs {}: {e:e}",

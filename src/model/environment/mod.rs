@@ -3,11 +3,31 @@
 //! OWNER: environment (issue 3). Contract with the simulator: once per step the
 //! simulator calls `Environment::sample(time_s, eta, nu)` and holds the sample over
 //! the step (RK4 stages see the same loads and the same NED current).
+//!
+//! Modules: `spectra` (S(omega)), `waves` (components, elevation, encounter frequency),
+//! `wind_coefficients` (Blendermann, Isherwood, tables), `wind` (relative wind, loads),
+//! `gusts` (gust spectra as harmonics), `gauss_markov` (exact first-order processes),
+//! `current` (2-D/3-D current, zero-speed current load). Every random source owns its
+//! seeded generator, drawn from at construction (waves, gusts) or in `sample` (current,
+//! wind direction), so one seed and one sequence of sample times give one run, bit for bit.
 
+pub mod current;
+pub mod gauss_markov;
+pub mod gusts;
 pub mod rao;
+pub mod spectra;
 pub mod wave_loads;
 pub mod waves;
+pub mod wind;
+pub mod wind_coefficients;
 
+use std::sync::Arc;
+
+use self::current::{CurrentModel, ZeroSpeedCurrentLoad};
+use self::rao::VesselRaos;
+use self::wave_loads::WaveLoadModel;
+use self::waves::WaveField;
+use self::wind::WindModel;
 use super::{Vector3, Vector6};
 
 /// The environment at the craft for one step. Loads in BODY at CO, SI.
@@ -22,19 +42,119 @@ pub struct EnvironmentSample {
     pub wind_ned_mps: Vector3,
     /// Wave elevation at the craft, m, positive up.
     pub wave_elevation_m: f64,
+    /// Zero-speed current load (39)-(41), BODY at CO; zero unless the vessel chose that
+    /// DP-type model (then `Environment::current_via_relative_velocity()` is false and the
+    /// dynamics core must not also form nu_r from `current_ned_mps`).
+    pub tau_current: Vector6,
+}
+
+/// The sea and, when the vessel has RAO tables, its wave-load model.
+#[derive(Clone, Debug)]
+pub struct Waves {
+    pub field: WaveField,
+    loads: Option<WaveLoadModel>,
 }
 
 /// All environment models of one scenario. `Environment::calm()` is no wind, waves or current.
 #[derive(Clone, Debug, Default)]
-pub struct Environment {}
+pub struct Environment {
+    wind: Option<WindModel>,
+    waves: Option<Waves>,
+    current: Option<CurrentModel>,
+    current_load: Option<ZeroSpeedCurrentLoad>,
+}
 
 impl Environment {
     pub fn calm() -> Self {
-        Self {}
+        Self::default()
+    }
+
+    pub fn with_wind(mut self, wind: WindModel) -> Self {
+        self.wind = Some(wind);
+        self
+    }
+
+    /// The sea; with `raos`, `WaveLoadModel::new` prepares the vessel's loads for it.
+    pub fn with_waves(mut self, field: WaveField, raos: Option<Arc<VesselRaos>>) -> Self {
+        let loads = raos.map(|r| WaveLoadModel::new(r, field.components()));
+        self.waves = Some(Waves { field, loads });
+        self
+    }
+
+    pub fn with_current(mut self, current: CurrentModel) -> Self {
+        self.current = Some(current);
+        self
+    }
+
+    /// Use the zero-speed current coefficients (39)-(41) instead of relative velocity.
+    pub fn with_zero_speed_current_load(mut self, load: ZeroSpeedCurrentLoad) -> Self {
+        self.current_load = Some(load);
+        self
+    }
+
+    pub fn wind(&self) -> Option<&WindModel> {
+        self.wind.as_ref()
+    }
+    pub fn wind_mut(&mut self) -> Option<&mut WindModel> {
+        self.wind.as_mut()
+    }
+    pub fn waves(&self) -> Option<&Waves> {
+        self.waves.as_ref()
+    }
+    pub fn current(&self) -> Option<&CurrentModel> {
+        self.current.as_ref()
+    }
+    pub fn current_mut(&mut self) -> Option<&mut CurrentModel> {
+        self.current.as_mut()
+    }
+
+    /// True (the default, Fossen's (32)/(38)) when the current acts through nu_r = nu - nu_c;
+    /// false when the vessel chose the zero-speed coefficient load `tau_current` instead.
+    pub fn current_via_relative_velocity(&self) -> bool {
+        self.current_load.is_none()
+    }
+
+    /// Keep the random processes' states (current, wind direction) of `old` when this
+    /// environment replaces it (e.g. a parameter changed at run time). Waves and gusts are
+    /// functions of (seed, configuration, time) and need nothing carried.
+    pub fn carry_state_from(&mut self, old: &Environment) {
+        if let (Some(new), Some(old)) = (self.current.as_mut(), old.current.as_ref()) {
+            new.speed.set_value(old.speed.value());
+            new.direction_to.set_value(old.direction_to.value());
+            if let (Some(a), Some(b)) = (new.angle_of_attack.as_mut(), &old.angle_of_attack) {
+                a.set_value(b.value());
+            }
+        }
+        if let (Some(new), Some(old)) = (self.wind.as_mut(), old.wind.as_ref()) {
+            if let Some(v) = old.wander_value() {
+                new.set_wander_value(v);
+            }
+        }
     }
 
     /// Sample the environment at `time_s` for a craft at `eta` moving with `nu`.
-    pub fn sample(&mut self, _time_s: f64, _eta: &Vector6, _nu: &Vector6) -> EnvironmentSample {
-        EnvironmentSample::default()
+    /// Advances the Gauss-Markov processes by the time since the previous sample.
+    pub fn sample(&mut self, time_s: f64, eta: &Vector6, nu: &Vector6) -> EnvironmentSample {
+        let mut out = EnvironmentSample::default();
+        if let Some(wind) = self.wind.as_mut() {
+            let (v, tau) = wind.sample(time_s, eta, nu);
+            out.wind_ned_mps = v;
+            out.tau_wind = tau;
+        }
+        if let Some(current) = self.current.as_mut() {
+            out.current_ned_mps = current.advance(time_s);
+            if let Some(load) = &self.current_load {
+                out.tau_current = load.load(&out.current_ned_mps, eta[5]);
+            }
+        }
+        if let Some(waves) = self.waves.as_mut() {
+            out.wave_elevation_m = waves.field.elevation(time_s, eta[0], eta[1]);
+            if let Some(model) = waves.loads.as_mut() {
+                let l = model.evaluate(waves.field.components(), time_s, eta, nu);
+                out.tau_waves = l.first_order;
+                out.tau_drift = l.drift;
+            }
+        }
+        out
     }
 }

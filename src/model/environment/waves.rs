@@ -1,4 +1,13 @@
 //! OWNER: environment (issue 3). Spectra -> wave components; elevation at a point.
+//!
+//! The sea is a field in space and time: component k has the phase
+//! theta_k = omega_k t - k_k (N cos chi_k + E sin chi_k) + eps_k, chi_k its direction of
+//! travel, so a moving craft meets it at the encounter frequency (25) without being told.
+
+use std::f64::consts::PI;
+
+use super::spectra::{WaveSpectrum, GRAVITY_M_S2};
+use crate::model::rng::Rng;
 
 /// One harmonic component of the sea, in NED.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -13,4 +22,204 @@ pub struct WaveComponent {
     pub wavenumber_rad_m: f64,
     /// Random phase epsilon_k, rad.
     pub phase_rad: f64,
+}
+
+impl WaveComponent {
+    /// Phase theta_k at `time_s` and NED point (north_m, east_m).
+    #[inline]
+    pub fn phase_at(&self, time_s: f64, north_m: f64, east_m: f64) -> f64 {
+        let (s, c) = self.direction_to_rad.sin_cos();
+        self.omega_rad_s * time_s - self.wavenumber_rad_m * (north_m * c + east_m * s)
+            + self.phase_rad
+    }
+}
+
+/// Encounter frequency (25): omega_e = omega - omega^2 U cos(beta) / g, signed (as MSS
+/// `encounter.m`); beta is the wave direction of travel relative to the heading, so beta = 0
+/// is a following sea and beta = pi a head sea.
+pub fn encounter_frequency(omega_rad_s: f64, speed_mps: f64, beta_rad: f64) -> f64 {
+    omega_rad_s - omega_rad_s * omega_rad_s * speed_mps * beta_rad.cos() / GRAVITY_M_S2
+}
+
+/// Directional spreading D(mu) = c_s cos^(2s)(mu) for |mu| < pi/2 about the mean direction,
+/// c_s = Gamma(s+1) / (sqrt(pi) Gamma(s+1/2)) so that its integral is 1 (s = 1: 2/pi cos^2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spreading {
+    /// Spreading exponent s >= 1 (larger = narrower).
+    pub s: f64,
+    /// Number of direction bins over [-pi/2, pi/2].
+    pub n_directions: usize,
+}
+
+impl Spreading {
+    /// D(mu), 1/rad.
+    pub fn density(&self, mu_rad: f64) -> f64 {
+        if mu_rad.abs() >= PI / 2.0 {
+            return 0.0;
+        }
+        let c = super::spectra::gamma_fn(self.s + 1.0)
+            / (PI.sqrt() * super::spectra::gamma_fn(self.s + 0.5));
+        c * mu_rad.cos().powf(2.0 * self.s)
+    }
+}
+
+/// How to turn a spectrum into components.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeaState {
+    pub spectrum: WaveSpectrum,
+    /// Mean direction the waves come FROM, rad clockwise from North.
+    pub direction_from_rad: f64,
+    /// Frequency bins over [omega_min, omega_max].
+    pub n_frequencies: usize,
+    pub omega_min_rad_s: f64,
+    pub omega_max_rad_s: f64,
+    /// None: long-crested (one direction).
+    pub spreading: Option<Spreading>,
+}
+
+/// The wave field: components with what the hot path needs precomputed.
+#[derive(Clone, Debug, Default)]
+pub struct WaveField {
+    components: Vec<WaveComponent>,
+    /// k_k cos chi_k and k_k sin chi_k, rad/m.
+    k_north: Vec<f64>,
+    k_east: Vec<f64>,
+}
+
+impl WaveField {
+    /// Draw the components (22) of `sea` from `rng`: one frequency at random inside each
+    /// bin (so the record does not repeat every 2 pi / d_omega), a uniform phase for each
+    /// component. With spreading each (frequency, direction) pair is its own component
+    /// with its own frequency draw, weighted by the normalised D(mu_j) d_mu.
+    pub fn generate(sea: &SeaState, rng: &mut Rng) -> Self {
+        let n = sea.n_frequencies.max(1);
+        let d_omega = (sea.omega_max_rad_s - sea.omega_min_rad_s) / n as f64;
+        let mean_to = sea.direction_from_rad + PI;
+        // Direction bins and their weights (summing to 1 exactly, so the variance is m0).
+        let dirs: Vec<(f64, f64)> = match sea.spreading {
+            None => vec![(0.0, 1.0)],
+            Some(sp) => {
+                let m = sp.n_directions.max(1);
+                let d_mu = PI / m as f64;
+                let raw: Vec<(f64, f64)> = (0..m)
+                    .map(|j| {
+                        let mu = -PI / 2.0 + (j as f64 + 0.5) * d_mu;
+                        (mu, sp.density(mu) * d_mu)
+                    })
+                    .collect();
+                let total: f64 = raw.iter().map(|d| d.1).sum();
+                raw.into_iter().map(|(mu, w)| (mu, w / total)).collect()
+            }
+        };
+        let mut components = Vec::with_capacity(n * dirs.len());
+        for i in 0..n {
+            for &(mu, weight) in &dirs {
+                let omega = sea.omega_min_rad_s + (i as f64 + rng.uniform()) * d_omega;
+                let phase = 2.0 * PI * rng.uniform();
+                components.push(WaveComponent {
+                    omega_rad_s: omega,
+                    amplitude_m: (2.0 * sea.spectrum.density(omega) * d_omega * weight).sqrt(),
+                    direction_to_rad: wrap_pi(mean_to + mu),
+                    wavenumber_rad_m: omega * omega / GRAVITY_M_S2,
+                    phase_rad: phase,
+                });
+            }
+        }
+        Self::from_components(components)
+    }
+
+    /// A field from given components (e.g. a regular wave for a test).
+    pub fn from_components(components: Vec<WaveComponent>) -> Self {
+        let k_north = components
+            .iter()
+            .map(|c| c.wavenumber_rad_m * c.direction_to_rad.cos())
+            .collect();
+        let k_east = components
+            .iter()
+            .map(|c| c.wavenumber_rad_m * c.direction_to_rad.sin())
+            .collect();
+        Self {
+            components,
+            k_north,
+            k_east,
+        }
+    }
+
+    pub fn components(&self) -> &[WaveComponent] {
+        &self.components
+    }
+
+    /// Elevation zeta = sum A_k cos(theta_k) at `time_s` and NED (north_m, east_m), m, up.
+    #[inline]
+    pub fn elevation(&self, time_s: f64, north_m: f64, east_m: f64) -> f64 {
+        let mut zeta = 0.0;
+        for ((c, kn), ke) in self.components.iter().zip(&self.k_north).zip(&self.k_east) {
+            let theta = c.omega_rad_s * time_s - (kn * north_m + ke * east_m) + c.phase_rad;
+            zeta += c.amplitude_m * theta.cos();
+        }
+        zeta
+    }
+
+    /// The variance the components carry, sum A_k^2 / 2, m^2.
+    pub fn variance_m2(&self) -> f64 {
+        self.components
+            .iter()
+            .map(|c| 0.5 * c.amplitude_m * c.amplitude_m)
+            .sum()
+    }
+}
+
+/// Wrap an angle into (-pi, pi].
+pub fn wrap_pi(a: f64) -> f64 {
+    let mut x = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if x <= -PI {
+        x += 2.0 * PI;
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spreading_integrates_to_one() {
+        for s in [1.0, 2.0, 3.5, 10.0] {
+            let sp = Spreading { s, n_directions: 1 };
+            let n = 20000;
+            let h = PI / n as f64;
+            let total: f64 = (0..n)
+                .map(|i| sp.density(-PI / 2.0 + (i as f64 + 0.5) * h) * h)
+                .sum();
+            assert!((total - 1.0).abs() < 1e-6, "s = {s}: {total}");
+        }
+        let sp = Spreading {
+            s: 1.0,
+            n_directions: 1,
+        };
+        assert!((sp.density(0.3) - 2.0 / PI * 0.3f64.cos().powi(2)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn a_moving_point_meets_a_regular_wave_at_the_encounter_frequency() {
+        // A regular wave travelling East; a point moving at U with heading psi.
+        let omega = 0.8;
+        let wave = WaveField::from_components(vec![WaveComponent {
+            omega_rad_s: omega,
+            amplitude_m: 1.0,
+            direction_to_rad: PI / 2.0,
+            wavenumber_rad_m: omega * omega / GRAVITY_M_S2,
+            phase_rad: 0.3,
+        }]);
+        let (u, psi) = (6.0, 0.4);
+        let beta = PI / 2.0 - psi;
+        let we = encounter_frequency(omega, u, beta);
+        let c = &wave.components()[0];
+        let at = |t: f64| c.phase_at(t, u * t * psi.cos(), u * t * psi.sin());
+        let rate = (at(10.0) - at(0.0)) / 10.0;
+        assert!((rate - we).abs() < 1e-12);
+        assert!(we < omega, "a following component is met more slowly");
+        let zeta = wave.elevation(3.0, u * 3.0 * psi.cos(), u * 3.0 * psi.sin());
+        assert!((zeta - at(3.0).cos()).abs() < 1e-12);
+    }
 }

@@ -73,7 +73,10 @@ fn the_documented_example_builds() {
     assert!(s.wave_elevation_m.abs() < 10.0);
     // The calm default and an empty section.
     assert!(build("name: x\n", 1).unwrap().waves().is_none());
-    assert_eq!(EnvironmentConfig::from_scenario_yaml("s", "environment: {}\n").unwrap(), EnvironmentConfig::default());
+    assert_eq!(
+        EnvironmentConfig::from_scenario_yaml("s", "environment: {}\n").unwrap(),
+        EnvironmentConfig::default()
+    );
 }
 
 #[test]
@@ -84,10 +87,16 @@ fn bad_input_is_refused_with_key_line_and_reason() {
     assert!(e.message.contains("> 0"));
 
     // A period outside the spectrum's validity: too steep for JONSWAP, too long for Torsethaugen.
-    let e = refused("environment:\n  waves:\n    spectrum: jonswap\n    hs_m: 8.0\n    tp_s: 6.0\n");
-    assert_eq!((e.key_path.as_str(), e.line), ("environment.waves.tp_s", Some(5)));
+    let e =
+        refused("environment:\n  waves:\n    spectrum: jonswap\n    hs_m: 8.0\n    tp_s: 6.0\n");
+    assert_eq!(
+        (e.key_path.as_str(), e.line),
+        ("environment.waves.tp_s", Some(5))
+    );
     assert!(e.message.contains("1.75"));
-    let e = refused("environment:\n  waves:\n    spectrum: torsethaugen\n    hs_m: 2.0\n    tp_s: 27.0\n");
+    let e = refused(
+        "environment:\n  waves:\n    spectrum: torsethaugen\n    hs_m: 2.0\n    tp_s: 27.0\n",
+    );
     assert_eq!(e.key_path, "environment.waves.tp_s");
     let e = refused("environment:\n  waves:\n    spectrum: ittc\n    hs_m: 9.0\n    tz_s: 3.0\n");
     assert_eq!(e.key_path, "environment.waves.tz_s");
@@ -112,11 +121,19 @@ fn bad_input_is_refused_with_key_line_and_reason() {
 
     // Current: negative speed, bounds that exclude the mean, a 3-D process without alpha.
     let e = refused("environment:\n  current:\n    speed_mps: -0.2\n");
-    assert_eq!((e.key_path.as_str(), e.line), ("environment.current.speed_mps", Some(3)));
+    assert_eq!(
+        (e.key_path.as_str(), e.line),
+        ("environment.current.speed_mps", Some(3))
+    );
     let e = refused("environment:\n  current:\n    speed_mps: 2\n    gauss_markov:\n      speed: {mu_per_s: 0.1, sigma_mps_per_sqrt_s: 0.1, max_mps: 1}\n");
-    assert!(e.key_path.starts_with("environment.current.gauss_markov.speed"));
+    assert!(e
+        .key_path
+        .starts_with("environment.current.gauss_markov.speed"));
     let e = refused("environment:\n  current:\n    speed_mps: 1\n    gauss_markov:\n      angle_of_attack: {mu_per_s: 0.1, sigma_deg_per_sqrt_s: 1}\n");
-    assert_eq!(e.key_path, "environment.current.gauss_markov.angle_of_attack");
+    assert_eq!(
+        e.key_path,
+        "environment.current.gauss_markov.angle_of_attack"
+    );
     let e = refused("environment:\n  wind:\n    speed_mps: 5\n    gusts: {spectrum: harris, frequency_min_hz: 0.5, frequency_max_hz: 0.1}\n");
     assert_eq!(e.key_path, "environment.wind.gusts.frequency_max_hz");
 }
@@ -140,11 +157,15 @@ wind:
 
 #[test]
 fn vessel_wind_tables_are_checked_and_used() {
-    let vw = VesselWindConfig::from_vessel_yaml("hull.yaml", VESSEL).unwrap().unwrap();
+    let vw = VesselWindConfig::from_vessel_yaml("hull.yaml", VESSEL)
+        .unwrap()
+        .unwrap();
     vw.build("hull.yaml", VESSEL, "wind").unwrap();
     // A heading table with a gap (no row at 180 deg).
     let gap = VESSEL.replace("      - {angle_deg: 180, cx: 0.5}\n", "");
-    let vw_gap = VesselWindConfig::from_vessel_yaml("hull.yaml", &gap).unwrap().unwrap();
+    let vw_gap = VesselWindConfig::from_vessel_yaml("hull.yaml", &gap)
+        .unwrap()
+        .unwrap();
     let e = vw_gap.build("hull.yaml", &gap, "wind").unwrap_err();
     println!("{e}");
     assert_eq!(e.key_path, "wind.coefficients.rows");
@@ -152,30 +173,61 @@ fn vessel_wind_tables_are_checked_and_used() {
     assert!(e.message.contains("gaps"));
     // Out of order.
     let swapped = VESSEL.replace("angle_deg: 90,", "angle_deg: 190,");
-    let vw_sw = VesselWindConfig::from_vessel_yaml("hull.yaml", &swapped).unwrap().unwrap();
+    let vw_sw = VesselWindConfig::from_vessel_yaml("hull.yaml", &swapped)
+        .unwrap()
+        .unwrap();
     let e = vw_sw.build("hull.yaml", &swapped, "wind").unwrap_err();
     assert_eq!(e.key_path, "wind.coefficients.rows[2].angle_deg");
     assert_eq!(e.line, Some(14));
     // Asymmetric hulls need a full turn.
     let asym = VESSEL.replace("symmetric: true", "symmetric: false");
-    let vw_as = VesselWindConfig::from_vessel_yaml("hull.yaml", &asym).unwrap().unwrap();
+    let vw_as = VesselWindConfig::from_vessel_yaml("hull.yaml", &asym)
+        .unwrap()
+        .unwrap();
     assert!(vw_as.build("hull.yaml", &asym, "wind").is_err());
     // Unknown keys and unknown classes.
-    let e = VesselWindConfig::from_vessel_yaml("hull.yaml", &VESSEL.replace("cn: 0.05", "cnn: 0.05")).unwrap_err();
-    assert!(e.key_path.starts_with("wind.coefficients") && e.message.contains("cnn"), "{e}");
+    let e =
+        VesselWindConfig::from_vessel_yaml("hull.yaml", &VESSEL.replace("cn: 0.05", "cnn: 0.05"))
+            .unwrap_err();
+    assert!(
+        e.key_path.starts_with("wind.coefficients") && e.message.contains("cnn"),
+        "{e}"
+    );
     let bl = "wind:\n  frontal_area_m2: 1\n  lateral_area_m2: 1\n  length_overall_m: 1\n  coefficients: {model: blendermann, vessel_class: yacht}\n";
-    let e = VesselWindConfig::from_vessel_yaml("hull.yaml", bl).unwrap().unwrap().build("hull.yaml", bl, "wind").unwrap_err();
+    let e = VesselWindConfig::from_vessel_yaml("hull.yaml", bl)
+        .unwrap()
+        .unwrap()
+        .build("hull.yaml", bl, "wind")
+        .unwrap_err();
     assert_eq!(e.key_path, "wind.coefficients.vessel_class");
     assert_eq!(e.line, Some(5));
 
     // Loads (12) from the table: beam wind from port, q = 1/2 rho V^2.
-    let cfg = EnvironmentConfig::from_scenario_yaml("s", "environment:\n  wind: {speed_mps: 10, direction_from_deg: 270}\n").unwrap();
+    let cfg = EnvironmentConfig::from_scenario_yaml(
+        "s",
+        "environment:\n  wind: {speed_mps: 10, direction_from_deg: 270}\n",
+    )
+    .unwrap();
     let mut env = build_environment(&cfg, Some(&vw), None, 1, "s", "").unwrap();
-    let tau = env.sample(0.0, &Vector6::zeros(), &Vector6::zeros()).tau_wind;
+    let tau = env
+        .sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+        .tau_wind;
     let q = 0.5 * 1.224 * 100.0;
-    let expect = [0.0, q * 0.9 * 300.0, q * -0.02 * 100.0, q * 0.1 * 300.0 * 4.0, q * 0.01 * 100.0 * 5.0, q * 0.05 * 300.0 * 40.0];
+    let expect = [
+        0.0,
+        q * 0.9 * 300.0,
+        q * -0.02 * 100.0,
+        q * 0.1 * 300.0 * 4.0,
+        q * 0.01 * 100.0 * 5.0,
+        q * 0.05 * 300.0 * 40.0,
+    ];
     for i in 0..6 {
-        assert!((tau[i] - expect[i]).abs() < 1e-9 * (1.0 + expect[i].abs()), "dof {i}: {} vs {}", tau[i], expect[i]);
+        assert!(
+            (tau[i] - expect[i]).abs() < 1e-9 * (1.0 + expect[i].abs()),
+            "dof {i}: {} vs {}",
+            tau[i],
+            expect[i]
+        );
     }
     // Heading East into that wind (from West): now a following wind, pushes ahead.
     let eta = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, PI / 2.0);
@@ -191,8 +243,13 @@ fn zero_speed_current_load_follows_39_to_41() {
     let text = "current_load:\n  frontal_area_m2: 50\n  lateral_area_m2: 200\n  length_overall_m: 30\n  symmetric: true\n  rows:\n    - {angle_deg: 0, cx: -0.1}\n    - {angle_deg: 90, cy: 0.8, cn: 0.04}\n    - {angle_deg: 180, cx: 0.12}\n";
     let v: serde_yaml::Value = serde_yaml::from_str(text).unwrap();
     let load: VesselCurrentLoadConfig = serde_yaml::from_value(v["current_load"].clone()).unwrap();
-    let cfg = EnvironmentConfig::from_scenario_yaml("s", "environment:\n  current: {speed_mps: 0.8, direction_to_deg: 90}\n").unwrap();
-    let mut env = build_environment_with_current_load(&cfg, None, Some(&load), None, 1, "s", "").unwrap();
+    let cfg = EnvironmentConfig::from_scenario_yaml(
+        "s",
+        "environment:\n  current: {speed_mps: 0.8, direction_to_deg: 90}\n",
+    )
+    .unwrap();
+    let mut env =
+        build_environment_with_current_load(&cfg, None, Some(&load), None, 1, "s", "").unwrap();
     assert!(!env.current_via_relative_velocity());
     // Heading North, water flowing East: the flow comes from port, pushes to starboard.
     let s = env.sample(0.0, &Vector6::zeros(), &Vector6::zeros());
@@ -209,7 +266,9 @@ fn zero_speed_current_load_follows_39_to_41() {
     let s = env.sample(2.0, &eta, &Vector6::zeros());
     assert!((s.tau_current[0] + q * 50.0 * 0.1).abs() < 1e-9);
     // Without the vessel's table the current acts through relative velocity only.
-    assert!(build_environment(&cfg, None, None, 1, "s", "").unwrap().current_via_relative_velocity());
+    assert!(build_environment(&cfg, None, None, 1, "s", "")
+        .unwrap()
+        .current_via_relative_velocity());
 }
 
 #[test]
@@ -227,7 +286,10 @@ fn a_seed_reproduces_a_run_bit_for_bit() {
         out
     };
     let (a, b, c) = (run(7), run(7), run(8));
-    assert!(a.iter().zip(&b).all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1 == y.1 && x.2 == y.2));
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1 == y.1 && x.2 == y.2));
     assert_ne!(a, c);
 }
 
@@ -235,29 +297,57 @@ fn a_seed_reproduces_a_run_bit_for_bit() {
 fn parameters_can_be_listed_and_set_by_dotted_name() {
     let mut cfg = EnvironmentConfig::from_scenario_yaml("s", FULL).unwrap();
     let params = cfg.parameters();
-    let get = |p: &[(String, ParameterValue)], k: &str| p.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
-    assert_eq!(get(&params, "environment.wind.speed_mps"), Some(ParameterValue::Float(12.0)));
-    assert_eq!(get(&params, "environment.waves.spectrum"), Some(ParameterValue::String("jonswap".into())));
-    assert_eq!(get(&params, "environment.waves.n_frequencies"), Some(ParameterValue::Integer(120)));
+    let get = |p: &[(String, ParameterValue)], k: &str| {
+        p.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone())
+    };
+    assert_eq!(
+        get(&params, "environment.wind.speed_mps"),
+        Some(ParameterValue::Float(12.0))
+    );
+    assert_eq!(
+        get(&params, "environment.waves.spectrum"),
+        Some(ParameterValue::String("jonswap".into()))
+    );
+    assert_eq!(
+        get(&params, "environment.waves.n_frequencies"),
+        Some(ParameterValue::Integer(120))
+    );
 
-    cfg.set_parameter("environment.wind.speed_mps", 15.0).unwrap();
+    cfg.set_parameter("environment.wind.speed_mps", 15.0)
+        .unwrap();
     assert_eq!(cfg.wind.as_ref().unwrap().speed_mps, 15.0);
     // Integer keys accept a whole double (ROS parameters are often doubles).
-    cfg.set_parameter("environment.waves.n_frequencies", 80.0).unwrap();
+    cfg.set_parameter("environment.waves.n_frequencies", 80.0)
+        .unwrap();
     assert_eq!(cfg.waves.as_ref().unwrap().n_frequencies, 80);
-    cfg.set_parameter("waves.spectrum", "torsethaugen").unwrap_err(); // gamma is not Torsethaugen's
+    cfg.set_parameter("waves.spectrum", "torsethaugen")
+        .unwrap_err(); // gamma is not Torsethaugen's
     let before = cfg.clone();
-    let e = cfg.set_parameter("environment.waves.hs_m", -2.0).unwrap_err();
-    assert!(e.contains("environment.waves.hs_m") && e.contains("> 0"), "{e}");
-    let e = cfg.set_parameter("environment.wind.speed_kts", 3.0).unwrap_err();
+    let e = cfg
+        .set_parameter("environment.waves.hs_m", -2.0)
+        .unwrap_err();
+    assert!(
+        e.contains("environment.waves.hs_m") && e.contains("> 0"),
+        "{e}"
+    );
+    let e = cfg
+        .set_parameter("environment.wind.speed_kts", 3.0)
+        .unwrap_err();
     assert!(e.contains("speed_kts"), "{e}");
-    assert_eq!(cfg, before, "a refused change leaves the configuration as it was");
+    assert_eq!(
+        cfg, before,
+        "a refused change leaves the configuration as it was"
+    );
     // Setting a field of an absent section creates it.
     let mut calm = EnvironmentConfig::default();
-    calm.set_parameter("environment.current.speed_mps", 0.4).unwrap();
-    calm.set_parameter("environment.current.direction_to_deg", 30.0).unwrap();
+    calm.set_parameter("environment.current.speed_mps", 0.4)
+        .unwrap();
+    calm.set_parameter("environment.current.direction_to_deg", 30.0)
+        .unwrap();
     let mut env = build_environment(&calm, None, None, 1, "s", "").unwrap();
-    let c = env.sample(0.0, &Vector6::zeros(), &Vector6::zeros()).current_ned_mps;
+    let c = env
+        .sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+        .current_ned_mps;
     assert!((c[0] - 0.4 * 30f64.to_radians().cos()).abs() < 1e-12);
     // Rebuilding after a change keeps the random processes' state.
     let mut old = build(FULL, 3).unwrap();

@@ -30,7 +30,12 @@ fn csv(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let path = shared().join("data/fossen").join(name);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
     let rows = lines
         .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
         .collect();
@@ -57,8 +62,14 @@ fn spectra_equal_mss_wave_spectrum() {
     let (h, rows) = csv("wave_spectra_mss.csv");
     let w0 = 2.0 * PI / 9.0;
     let cases = [
-        ("S_type3_ITTC_Hs3_T0_9", WaveSpectrum::ittc_t0(3.0, 9.0).unwrap()),
-        ("S_type5_ITTC_Hs3_Tz_6p39", WaveSpectrum::ittc_tz(3.0, 6.39).unwrap()),
+        (
+            "S_type3_ITTC_Hs3_T0_9",
+            WaveSpectrum::ittc_t0(3.0, 9.0).unwrap(),
+        ),
+        (
+            "S_type5_ITTC_Hs3_Tz_6p39",
+            WaveSpectrum::ittc_tz(3.0, 6.39).unwrap(),
+        ),
         (
             "S_type7_JONSWAP_Hs3_w0_0p698_gamma3p3",
             WaveSpectrum::jonswap(3.0, w0, 3.3).unwrap(),
@@ -67,7 +78,10 @@ fn spectra_equal_mss_wave_spectrum() {
             "S_type8_Torsethaugen_Hs3_w0_0p698",
             WaveSpectrum::torsethaugen(3.0, w0).unwrap(),
         ),
-        ("S_type2_PM_Vwind20_15", WaveSpectrum::pierson_moskowitz(15.0).unwrap()),
+        (
+            "S_type2_PM_Vwind20_15",
+            WaveSpectrum::pierson_moskowitz(15.0).unwrap(),
+        ),
     ];
     let iw = col(&h, "omega_rad_s");
     for (name, s) in &cases {
@@ -77,16 +91,26 @@ fn spectra_equal_mss_wave_spectrum() {
             let (w, expect) = (num(&r[iw]), num(&r[ic]));
             let got = s.density(w);
             worst = worst.max((got - expect).abs() / expect.abs().max(1e-300));
-            assert!(rel_close(got, expect, 1e-9), "{name} at omega {w}: {got} vs {expect}");
+            assert!(
+                rel_close(got, expect, 1e-9),
+                "{name} at omega {w}: {got} vs {expect}"
+            );
         }
         println!("{name}: worst relative error {worst:.2e}");
     }
     // Component amplitudes A_k = sqrt(2 S(omega_k) d_omega) with d_omega = 0.05.
-    for (name, s) in [("Amp_type3_dw0p05", &cases[0].1), ("Amp_type7_dw0p05", &cases[2].1)] {
+    for (name, s) in [
+        ("Amp_type3_dw0p05", &cases[0].1),
+        ("Amp_type7_dw0p05", &cases[2].1),
+    ] {
         let ic = col(&h, name);
         for r in &rows {
             let w = num(&r[iw]);
-            assert!(rel_close((2.0 * s.density(w) * 0.05).sqrt(), num(&r[ic]), 1e-9));
+            assert!(rel_close(
+                (2.0 * s.density(w) * 0.05).sqrt(),
+                num(&r[ic]),
+                1e-9
+            ));
         }
     }
 }
@@ -104,7 +128,10 @@ fn encounter_frequency_equals_mss_encounter() {
     for r in &rows {
         let got = encounter_frequency(num(&r[iw]), num(&r[iu]), num(&r[ic]).to_radians());
         let expect = num(&r[ie]);
-        assert!((got - expect).abs() <= 1e-12 * (1.0 + expect.abs()), "{r:?}: {got}");
+        assert!(
+            (got - expect).abs() <= 1e-12 * (1.0 + expect.abs()),
+            "{r:?}: {got}"
+        );
     }
 }
 
@@ -143,7 +170,8 @@ fn sampled_wind_load(vessel_yaml: &str, speed: f64, gamma_deg: f64) -> Vector6 {
         ..Default::default()
     };
     let mut env = build_environment(&cfg, Some(&vw), None, 1, "test", "").unwrap();
-    env.sample(0.0, &Vector6::zeros(), &Vector6::zeros()).tau_wind
+    env.sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+        .tau_wind
 }
 
 #[test]
@@ -197,11 +225,20 @@ fn wind_loads_obey_the_physical_signs_and_port_starboard_symmetry() {
                 lateral_area_m2: 434.8\nlength_overall_m: 55\nlateral_centroid_height_m: 5.1\n\
                 lateral_centroid_x_m: 1.48\n";
     let head = sampled_wind_load(yaml, 10.0, 0.0);
-    assert!(head[0] < 0.0 && head[1].abs() < 1e-9, "a head wind pushes astern");
+    assert!(
+        head[0] < 0.0 && head[1].abs() < 1e-9,
+        "a head wind pushes astern"
+    );
     let port = sampled_wind_load(yaml, 10.0, 90.0);
-    assert!(port[1] > 0.0 && port[3] > 0.0, "a wind from port pushes to starboard, heels to starboard");
+    assert!(
+        port[1] > 0.0 && port[3] > 0.0,
+        "a wind from port pushes to starboard, heels to starboard"
+    );
     for g in [20.0, 60.0, 110.0, 160.0] {
-        let (p, s) = (sampled_wind_load(yaml, 10.0, g), sampled_wind_load(yaml, 10.0, -g));
+        let (p, s) = (
+            sampled_wind_load(yaml, 10.0, g),
+            sampled_wind_load(yaml, 10.0, -g),
+        );
         for i in [0usize, 2, 4] {
             assert!((p[i] - s[i]).abs() < 1e-9 * (1.0 + p[i].abs()));
         }
@@ -235,13 +272,19 @@ fn isherwood_equals_mss_isherwood72() {
         let [cx, cy, cn] = ish.coefficients_half(g.to_radians());
         for (got, name) in [(cx, "CX"), (cy, "CY"), (cn, "CN")] {
             let expect = num(&r[c(name)]);
-            assert!((got - expect).abs() <= 1e-12, "{g} {name}: {got} vs {expect}");
+            assert!(
+                (got - expect).abs() <= 1e-12,
+                "{g} {name}: {got} vs {expect}"
+            );
         }
         let tau = sampled_wind_load(yaml, v, g);
         for (i, name) in [(0, "tauX_N"), (1, "tauY_N"), (5, "tauN_Nm")] {
             let expect = num(&r[c(name)]);
             // MSS multiplies by sign(gamma), which is 0 at gamma = 0 and 180 where CY, CN are 0.
-            assert!((tau[i] - expect).abs() <= 1e-9 * (1.0 + expect.abs()), "{g} {name}");
+            assert!(
+                (tau[i] - expect).abs() <= 1e-9 * (1.0 + expect.abs()),
+                "{g} {name}"
+            );
         }
     }
     // The README's extra point at -60 deg.
@@ -250,6 +293,9 @@ fn isherwood_equals_mss_isherwood72() {
         .iter()
         .zip([-22761.504, -173200.9, 0.0, 0.0, 0.0, -974548.8])
     {
-        assert!((got - expect).abs() <= 1e-6 * (1.0 + f64::abs(expect)), "{got} vs {expect}");
+        assert!(
+            (got - expect).abs() <= 1e-6 * (1.0 + f64::abs(expect)),
+            "{got} vs {expect}"
+        );
     }
 }

@@ -85,7 +85,10 @@ fn gauss_markov_current_statistics_do_not_depend_on_the_step() {
         let (var, rho) = current_stats(h, 400_000.0, seed);
         println!("h = {h} s: variance {var:.6} (theory {var_theory}), rho(10 s) = {rho:.4} (theory {:.4})", (-1.0f64).exp());
         // 400 000 s is 40 000 correlation times: the estimates' standard errors are ~1%.
-        assert!((var / var_theory - 1.0).abs() < 0.05, "h = {h}: variance {var}");
+        assert!(
+            (var / var_theory - 1.0).abs() < 0.05,
+            "h = {h}: variance {var}"
+        );
         assert!((rho - (-1.0f64).exp()).abs() < 0.03, "h = {h}: rho {rho}");
     }
 }
@@ -109,7 +112,10 @@ fn random_walk_variance_grows_as_sigma_squared_t() {
         let var = s2 / runs as f64;
         let theory = sigma * sigma * t_end;
         // Standard error of a variance from 4000 normal samples: sqrt(2/4000) = 2.2%.
-        assert!((var / theory - 1.0).abs() < 0.08, "h = {h}: {var} vs {theory}");
+        assert!(
+            (var / theory - 1.0).abs() < 0.08,
+            "h = {h}: {var} vs {theory}"
+        );
     }
 }
 
@@ -128,7 +134,10 @@ fn saturation_holds_the_speed_in_its_limits() {
         hi = hi.max(v);
     }
     assert!(lo >= 0.1 - 1e-12 && hi <= 0.4 + 1e-12, "{lo} {hi}");
-    assert!(lo < 0.11 && hi > 0.39, "the walk reaches both limits: {lo} {hi}");
+    assert!(
+        lo < 0.11 && hi > 0.39,
+        "the walk reaches both limits: {lo} {hi}"
+    );
 }
 
 /// Simpson's rule of S(f) on a log grid, independent of the harmonic construction.
@@ -173,7 +182,14 @@ fn gust_variance_matches_the_gust_spectrum() {
             s2 += u * u;
         }
         let var = s2 / n as f64 - (s1 / n as f64).powi(2);
-        println!("{s:?}: gust std {:.4} m/s, spectrum {:.4} m/s", var.sqrt(), theory.sqrt());
-        assert!((var / theory - 1.0).abs() < 0.05, "{s:?}: {var} vs {theory}");
+        println!(
+            "{s:?}: gust std {:.4} m/s, spectrum {:.4} m/s",
+            var.sqrt(),
+            theory.sqrt()
+        );
+        assert!(
+            (var / theory - 1.0).abs() < 0.05,
+            "{s:?}: {var} vs {theory}"
+        );
     }
 }

@@ -491,8 +491,11 @@ fn angle_process(
         None => (0.0, 0.0),
         Some(c) => (
             ctx.non_negative(&format!("{key}.mu_per_s"), c.mu_per_s)?,
-            ctx.non_negative(&format!("{key}.sigma_deg_per_sqrt_s"), c.sigma_deg_per_sqrt_s)?
-                .to_radians(),
+            ctx.non_negative(
+                &format!("{key}.sigma_deg_per_sqrt_s"),
+                c.sigma_deg_per_sqrt_s,
+            )?
+            .to_radians(),
         ),
     };
     Ok(GaussMarkov::new(
@@ -559,7 +562,11 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
         SpectrumKind::Ittc => {
             ctx.unused("w0_rad_s", w.w0_rad_s.is_some(), &not_for)?;
             ctx.unused("gamma", w.gamma.is_some(), &not_for)?;
-            ctx.unused("wind_speed_20m_mps", w.wind_speed_20m_mps.is_some(), &not_for)?;
+            ctx.unused(
+                "wind_speed_20m_mps",
+                w.wind_speed_20m_mps.is_some(),
+                &not_for,
+            )?;
             let h = hs(ctx)?;
             match (w.tp_s, w.t1_s, w.tz_s) {
                 (Some(t), None, None) => WaveSpectrum::ittc_t0(h, t).map_err(|e| refuse("tp_s", e)),
@@ -578,7 +585,11 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
         SpectrumKind::Jonswap | SpectrumKind::Torsethaugen => {
             ctx.unused("t1_s", w.t1_s.is_some(), &not_for)?;
             ctx.unused("tz_s", w.tz_s.is_some(), &not_for)?;
-            ctx.unused("wind_speed_20m_mps", w.wind_speed_20m_mps.is_some(), &not_for)?;
+            ctx.unused(
+                "wind_speed_20m_mps",
+                w.wind_speed_20m_mps.is_some(),
+                &not_for,
+            )?;
             let h = hs(ctx)?;
             let (w0, key) = peak(ctx)?;
             if w.spectrum == SpectrumKind::Jonswap {
@@ -642,7 +653,9 @@ fn build_sea_state(ctx: &Ctx, w: &WavesConfig) -> Result<SeaState, ConfigError> 
 
 fn build_wind(ctx: &Ctx, w: &WindConfig, seed: u64) -> Result<WindModel, ConfigError> {
     let speed = ctx.non_negative("speed_mps", w.speed_mps)?;
-    let dir = ctx.finite("direction_from_deg", w.direction_from_deg)?.to_radians();
+    let dir = ctx
+        .finite("direction_from_deg", w.direction_from_deg)?
+        .to_radians();
     let rho = ctx.positive("air_density_kg_m3", w.air_density_kg_m3)?;
     let mut rng = Rng::for_source(seed, "gusts");
     let mut model = WindModel::new(speed, dir, rng.clone());
@@ -690,15 +703,19 @@ fn build_wind(ctx: &Ctx, w: &WindConfig, seed: u64) -> Result<WindModel, ConfigE
 
 fn build_current(ctx: &Ctx, c: &CurrentConfig, seed: u64) -> Result<CurrentModel, ConfigError> {
     let v = ctx.non_negative("speed_mps", c.speed_mps)?;
-    let beta = ctx.finite("direction_to_deg", c.direction_to_deg)?.to_radians();
+    let beta = ctx
+        .finite("direction_to_deg", c.direction_to_deg)?
+        .to_radians();
     let gm = &c.gauss_markov;
     let speed = match &gm.speed {
         None => GaussMarkov::new(v, 0.0, 0.0, f64::NEG_INFINITY, f64::INFINITY),
         Some(s) => {
             let key = "gauss_markov.speed";
             let mu = ctx.non_negative(&format!("{key}.mu_per_s"), s.mu_per_s)?;
-            let sigma =
-                ctx.non_negative(&format!("{key}.sigma_mps_per_sqrt_s"), s.sigma_mps_per_sqrt_s)?;
+            let sigma = ctx.non_negative(
+                &format!("{key}.sigma_mps_per_sqrt_s"),
+                s.sigma_mps_per_sqrt_s,
+            )?;
             let min = ctx.non_negative(&format!("{key}.min_mps"), s.min_mps)?;
             let max = match s.max_mps {
                 Some(m) => ctx.positive(&format!("{key}.max_mps"), m)?,
@@ -913,6 +930,13 @@ pub fn build_environment_with_current_load(
     text: &str,
 ) -> Result<Environment, ConfigError> {
     let mut env = Environment::calm();
+    // The vessel's sections are checked even when the scenario has no wind or current.
+    let wind_coefficients = vessel_wind
+        .map(|vw| vw.build("<vessel file>", "", "wind"))
+        .transpose()?;
+    let current_load = vessel_current_load
+        .map(|l| l.build("<vessel file>", "", "current_load"))
+        .transpose()?;
     if let Some(w) = &cfg.wind {
         let ctx = Ctx {
             file: origin,
@@ -920,8 +944,8 @@ pub fn build_environment_with_current_load(
             prefix: "environment.wind",
         };
         let mut model = build_wind(&ctx, w, seed)?;
-        if let Some(vw) = vessel_wind {
-            model = model.with_coefficients(vw.build("<vessel file>", "", "wind")?);
+        if let Some(c) = wind_coefficients {
+            model = model.with_coefficients(c);
         }
         env = env.with_wind(model);
     }
@@ -942,8 +966,8 @@ pub fn build_environment_with_current_load(
             prefix: "environment.current",
         };
         env = env.with_current(build_current(&ctx, c, seed)?);
-        if let Some(l) = vessel_current_load {
-            env = env.with_zero_speed_current_load(l.build("<vessel file>", "", "current_load")?);
+        if let Some(l) = current_load {
+            env = env.with_zero_speed_current_load(l);
         }
     }
     Ok(env)
@@ -1021,9 +1045,8 @@ impl EnvironmentConfig {
                 .insert(Value::String(keys[keys.len() - 1].to_string()), v);
             let cfg: EnvironmentConfig = serde_path_to_error::deserialize(root)
                 .map_err(|e| format!("`environment.{}`: {}", e.path(), e.inner()))?;
-            cfg.validate("<ros parameter>", "").map_err(|e| {
-                format!("`{}`: {}", e.key_path, e.message)
-            })?;
+            cfg.validate("<ros parameter>", "")
+                .map_err(|e| format!("`{}`: {}", e.key_path, e.message))?;
             Ok(cfg)
         };
         let first = try_with(value.to_yaml());

@@ -78,7 +78,14 @@ impl WaveSpectrum {
 
     /// ITTC / modified PM from Hs and the zero-crossing period Tz: A = 123, B = 495.
     pub fn ittc_tz(hs_m: f64, tz_s: f64) -> Result<Self, SpectrumError> {
-        Self::ittc(hs_m, tz_s, 123.0, 495.0, 1.0 / 0.710, "the zero-crossing period Tz")
+        Self::ittc(
+            hs_m,
+            tz_s,
+            123.0,
+            495.0,
+            1.0 / 0.710,
+            "the zero-crossing period Tz",
+        )
     }
 
     fn ittc(
@@ -152,7 +159,11 @@ impl WaveSpectrum {
                 omega_peak_rad_s: w0,
                 gamma,
             } => {
-                let pm = 5.0 / 16.0 * hs_m * hs_m * w0.powi(4) * omega.powi(-5)
+                let pm = 5.0 / 16.0
+                    * hs_m
+                    * hs_m
+                    * w0.powi(4)
+                    * omega.powi(-5)
                     * (-1.25 * (w0 / omega).powi(4)).exp();
                 let sigma = if omega < w0 { 0.07 } else { 0.09 };
                 let r = (-(omega - w0).powi(2) / (2.0 * (sigma * w0).powi(2))).exp();

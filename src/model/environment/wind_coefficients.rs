@@ -45,7 +45,14 @@ const fn class(
 pub const BLENDERMANN_CLASSES: [BlendermannClass; 17] = [
     class("car_carrier", 0.95, 0.55, 0.60, 0.80, 1.2),
     class("cargo_vessel_loaded", 0.85, 0.65, 0.55, 0.40, 1.7),
-    class("cargo_vessel_container_on_deck", 0.85, 0.55, 0.50, 0.40, 1.4),
+    class(
+        "cargo_vessel_container_on_deck",
+        0.85,
+        0.55,
+        0.50,
+        0.40,
+        1.4,
+    ),
     class("container_ship_loaded", 0.90, 0.55, 0.55, 0.40, 1.4),
     class("destroyer", 0.85, 0.60, 0.65, 0.65, 1.1),
     class("diving_support_vessel", 0.90, 0.60, 0.80, 0.55, 1.7),
@@ -103,7 +110,8 @@ impl Blendermann {
         let cy = c.cd_t * gamma.sin() / den;
         let h_m = self.lateral_area_m2 / self.length_overall_m;
         let ck = c.kappa * (self.lateral_centroid_height_m / h_m) * cy;
-        let cn = (self.lateral_centroid_x_m / self.length_overall_m - 0.18 * (gamma - PI / 2.0)) * cy;
+        let cn =
+            (self.lateral_centroid_x_m / self.length_overall_m - 0.18 * (gamma - PI / 2.0)) * cy;
         [cx, cy, ck, cn]
     }
 
@@ -142,6 +150,8 @@ pub struct Isherwood {
 }
 
 /// Isherwood's tables at gamma = 0, 10, ..., 180 deg: A0..A6 (C_X), B0..B6 (C_Y), C0..C5 (C_N).
+// 3.14 is Isherwood's regression coefficient B1 at 150 deg, not pi.
+#[allow(clippy::approx_constant)]
 #[rustfmt::skip]
 const ISHERWOOD_A: [[f64; 7]; 19] = [
     [2.152, -5.00, 0.243, -0.164, 0.0, 0.0, 0.0],
@@ -280,8 +290,15 @@ impl CoefficientTable {
         if rows.len() < 2 {
             return Err("a coefficient table needs at least 2 rows".into());
         }
+        if let Some((i, _)) = rows
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !r.0.is_finite() || r.1.iter().any(|c| !c.is_finite()))
+        {
+            return Err(format!("row {i} holds a non-finite number"));
+        }
         for (i, w) in rows.windows(2).enumerate() {
-            if !(w[1].0 > w[0].0) {
+            if w[1].0 <= w[0].0 {
                 return Err(format!(
                     "angles must increase strictly: row {} ({:.3} deg) after row {} ({:.3} deg)",
                     i + 1,
@@ -290,13 +307,6 @@ impl CoefficientTable {
                     w[0].0.to_degrees()
                 ));
             }
-        }
-        if let Some((i, _)) = rows
-            .iter()
-            .enumerate()
-            .find(|(_, r)| !r.0.is_finite() || r.1.iter().any(|c| !c.is_finite()))
-        {
-            return Err(format!("row {i} holds a non-finite number"));
         }
         let (first, last) = (rows[0].0, rows[rows.len() - 1].0);
         let tol = 1e-9;
@@ -318,7 +328,10 @@ impl CoefficientTable {
                 ));
             }
             let (a, b) = (&rows[0].1, &rows[rows.len() - 1].1);
-            if a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs())) {
+            if a.iter()
+                .zip(b)
+                .any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
+            {
                 return Err(
                     "the first and last rows are the same direction and must hold the same coefficients"
                         .into(),

@@ -82,6 +82,10 @@ fn spectra_equal_mss_wave_spectrum() {
             "S_type2_PM_Vwind20_15",
             WaveSpectrum::pierson_moskowitz(15.0).unwrap(),
         ),
+        (
+            "S_type6_JONSWAP_Vwind10_15_fetch100km",
+            WaveSpectrum::jonswap_fetch(15.0, 100e3).unwrap(),
+        ),
     ];
     let iw = col(&h, "omega_rad_s");
     for (name, s) in &cases {

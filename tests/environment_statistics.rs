@@ -28,8 +28,22 @@ fn four_sigma(yaml: &str, seed: u64) -> f64 {
     4.0 * (s2 / n as f64 - mean * mean).sqrt()
 }
 
+/// 4 sqrt(m0) of a spectrum by Simpson's rule on [0.05, 15] rad/s.
+fn hs_of(s: &vessel_sim::model::environment::spectra::WaveSpectrum) -> f64 {
+    let (a, b, n) = (0.05, 15.0, 30_000);
+    let h = (b - a) / n as f64;
+    let mut acc = s.density(a) + s.density(b);
+    for i in 1..n {
+        acc += if i % 2 == 1 { 4.0 } else { 2.0 } * s.density(a + i as f64 * h);
+    }
+    4.0 * (acc * h / 3.0).sqrt()
+}
+
 #[test]
 fn four_std_of_the_elevation_is_hs_for_each_spectrum() {
+    let fetch = hs_of(
+        &vessel_sim::model::environment::spectra::WaveSpectrum::jonswap_fetch(15.0, 100e3).unwrap(),
+    );
     let cases = [
         ("  waves: {spectrum: pierson_moskowitz, hs_m: 2.5}\n", 2.5),
         ("  waves: {spectrum: ittc, hs_m: 3.0, tp_s: 9.0}\n", 3.0),
@@ -43,6 +57,10 @@ fn four_std_of_the_elevation_is_hs_for_each_spectrum() {
             "  waves:\n    spectrum: jonswap\n    hs_m: 2.0\n    tp_s: 8.0\n    n_frequencies: 60\n    \
              spreading: {s: 2, n_directions: 7}\n",
             2.0,
+        ),
+        (
+            "  waves: {spectrum: jonswap_fetch, wind_speed_10m_mps: 15, fetch_m: 100000}\n",
+            fetch,
         ),
     ];
     for (seed, (yaml, hs)) in cases.iter().enumerate() {

@@ -25,11 +25,12 @@
 //!       mu_per_s: 0.01           # 1 / correlation time
 //!       sigma_deg_per_sqrt_s: 0.5  # noise intensity (stationary std = sigma / sqrt(2 mu))
 //!   waves:
-//!     spectrum: jonswap          # pierson_moskowitz | ittc | jonswap | torsethaugen
+//!     spectrum: jonswap          # pierson_moskowitz | ittc | jonswap | torsethaugen | jonswap_fetch
 //!     hs_m: 3.0                  # significant wave height
 //!     tp_s: 9.0                  # peak period; or w0_rad_s (jonswap, torsethaugen);
 //!                                # ittc: one of tp_s (= T0), t1_s, tz_s;
-//!                                # pierson_moskowitz: wind_speed_20m_mps or hs_m alone
+//!                                # pierson_moskowitz: wind_speed_20m_mps or hs_m alone;
+//!                                # jonswap_fetch: wind_speed_10m_mps and fetch_m only
 //!     gamma: 3.3                 # jonswap peak enhancement in [1, 7], default 3.3
 //!     direction_from_deg: 200.0  # mean direction the waves come FROM
 //!     n_frequencies: 200         # default 200; one random frequency inside each bin
@@ -203,6 +204,7 @@ pub enum SpectrumKind {
     Ittc,
     Jonswap,
     Torsethaugen,
+    JonswapFetch,
 }
 
 impl SpectrumKind {
@@ -212,6 +214,7 @@ impl SpectrumKind {
             Self::Ittc => "ittc",
             Self::Jonswap => "jonswap",
             Self::Torsethaugen => "torsethaugen",
+            Self::JonswapFetch => "jonswap_fetch",
         }
     }
 }
@@ -241,6 +244,11 @@ pub struct WavesConfig {
     /// Pierson-Moskowitz only: wind speed at 20 m, m/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind_speed_20m_mps: Option<f64>,
+    /// jonswap_fetch only: wind speed at 10 m (m/s) and fetch (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_speed_10m_mps: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fetch_m: Option<f64>,
     /// JONSWAP only, default 3.3.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gamma: Option<f64>,
@@ -529,7 +537,40 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
         }
     };
     let refuse = |key: &str, msg: String| ctx.err(key, msg);
+    if w.spectrum != SpectrumKind::JonswapFetch {
+        ctx.unused(
+            "wind_speed_10m_mps",
+            w.wind_speed_10m_mps.is_some(),
+            &not_for,
+        )?;
+        ctx.unused("fetch_m", w.fetch_m.is_some(), &not_for)?;
+    }
     match w.spectrum {
+        SpectrumKind::JonswapFetch => {
+            for (key, present) in [
+                ("hs_m", w.hs_m.is_some()),
+                ("tp_s", w.tp_s.is_some()),
+                ("w0_rad_s", w.w0_rad_s.is_some()),
+                ("t1_s", w.t1_s.is_some()),
+                ("tz_s", w.tz_s.is_some()),
+                ("wind_speed_20m_mps", w.wind_speed_20m_mps.is_some()),
+                ("gamma", w.gamma.is_some()),
+            ] {
+                ctx.unused(key, present, &not_for)?;
+            }
+            let v = w.wind_speed_10m_mps.ok_or_else(|| {
+                ctx.err(
+                    "wind_speed_10m_mps",
+                    "jonswap_fetch needs wind_speed_10m_mps (m/s)",
+                )
+            })?;
+            let f = w
+                .fetch_m
+                .ok_or_else(|| ctx.err("fetch_m", "jonswap_fetch needs fetch_m (m)"))?;
+            let v = ctx.positive("wind_speed_10m_mps", v)?;
+            let f = ctx.positive("fetch_m", f)?;
+            WaveSpectrum::jonswap_fetch(v, f).map_err(|e| refuse("fetch_m", e))
+        }
         SpectrumKind::PiersonMoskowitz => {
             ctx.unused("tp_s", w.tp_s.is_some(), &not_for)?;
             ctx.unused("w0_rad_s", w.w0_rad_s.is_some(), &not_for)?;

@@ -21,6 +21,9 @@ pub enum WaveSpectrum {
     },
     /// Torsethaugen (1996) two-peaked spectrum: wind sea plus swell.
     Torsethaugen(Torsethaugen),
+    /// The original JONSWAP of a fetch-limited sea (Hasselmann et al. 1973), gamma = 3.3:
+    /// S = alpha g^2 omega^-5 exp(-1.25 (w0/omega)^4) 3.3^r.
+    JonswapFetch { alpha: f64, omega_peak_rad_s: f64 },
 }
 
 /// Why a spectrum's parameters were refused.
@@ -133,6 +136,26 @@ impl WaveSpectrum {
         })
     }
 
+    /// JONSWAP from the wind speed at 10 m and the fetch: x = g F / U10^2,
+    /// f0 = 3.5 (g / U10) x^-0.33 Hz, alpha = 0.076 x^-0.22.
+    pub fn jonswap_fetch(wind_speed_10m_mps: f64, fetch_m: f64) -> Result<Self, SpectrumError> {
+        positive("the wind speed at 10 m", wind_speed_10m_mps)?;
+        positive("the fetch", fetch_m)?;
+        let g = GRAVITY_M_S2;
+        let x = g * fetch_m / (wind_speed_10m_mps * wind_speed_10m_mps);
+        // The fit holds for fetch-limited seas; beyond x ~ 2.2e4 the sea is fully developed (PM).
+        if !(1.0..=2.2e4).contains(&x) {
+            return Err(format!(
+                "the dimensionless fetch g F / U10^2 = {x:.1} lies outside the JONSWAP fit \
+                 [1, 22000] (beyond it the sea is fully developed: use pierson_moskowitz)"
+            ));
+        }
+        Ok(Self::JonswapFetch {
+            alpha: 0.076 * x.powf(-0.22),
+            omega_peak_rad_s: 2.0 * PI * 3.5 * (g / wind_speed_10m_mps) * x.powf(-0.33),
+        })
+    }
+
     /// Torsethaugen from Hs and the peak frequency omega0 (either peak may dominate).
     pub fn torsethaugen(hs_m: f64, omega_peak_rad_s: f64) -> Result<Self, SpectrumError> {
         positive("Hs", hs_m)?;
@@ -170,6 +193,20 @@ impl WaveSpectrum {
                 (1.0 - 0.287 * gamma.ln()) * pm * gamma.powf(r)
             }
             Self::Torsethaugen(ref t) => t.density(omega),
+            Self::JonswapFetch {
+                alpha,
+                omega_peak_rad_s: w0,
+            } => {
+                let g = GRAVITY_M_S2;
+                let sigma = if omega < w0 { 0.07 } else { 0.09 };
+                let r = (-(omega - w0).powi(2) / (2.0 * (sigma * w0).powi(2))).exp();
+                alpha
+                    * g
+                    * g
+                    * omega.powi(-5)
+                    * (-1.25 * (w0 / omega).powi(4)).exp()
+                    * 3.3f64.powf(r)
+            }
         }
     }
 
@@ -182,6 +219,9 @@ impl WaveSpectrum {
                 omega_peak_rad_s, ..
             } => omega_peak_rad_s,
             Self::Torsethaugen(ref t) => 2.0 * PI / t.tp_s,
+            Self::JonswapFetch {
+                omega_peak_rad_s, ..
+            } => omega_peak_rad_s,
         }
     }
 

@@ -276,6 +276,17 @@ struct TorsethaugenPeak {
 
 impl TorsethaugenPeak {
     fn new(hs_m: f64, tp_s: f64, gamma: f64, n: f64, m: f64) -> Result<Self, SpectrumError> {
+        if hs_m <= 0.0 {
+            // The other peak carries all the energy (Tp exactly at the wind/swell divide).
+            return Ok(Self {
+                hs_m: 0.0,
+                tp_s: 1.0,
+                gamma: 1.0,
+                n,
+                m,
+                scale: 0.0,
+            });
+        }
         let g_arg = (n - 1.0) / m;
         // g0 = m (n/m)^((n-1)/m) / Gamma((n-1)/m).
         let g0 = m * (n / m).powf(g_arg) / gamma_fn(g_arg);
@@ -435,6 +446,8 @@ mod tests {
             WaveSpectrum::jonswap(2.0, 0.9, 1.0).unwrap(),
             WaveSpectrum::torsethaugen(3.0, 2.0 * PI / 9.0).unwrap(),
             WaveSpectrum::torsethaugen(4.0, 2.0 * PI / 15.0).unwrap(),
+            // Tp exactly at the divide tf = 6.6 Hs^(1/3): a single peak.
+            WaveSpectrum::torsethaugen(3.375, 2.0 * PI / 9.9).unwrap(),
         ] {
             let hs = 4.0 * m0(&s).sqrt();
             let expect = match &s {

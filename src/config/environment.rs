@@ -1058,19 +1058,28 @@ impl EnvironmentConfig {
         name: &str,
         value: impl Into<ParameterValue>,
     ) -> Result<(), String> {
-        let value = value.into();
-        let path = name.strip_prefix("environment.").unwrap_or(name);
-        let keys: Vec<&str> = path.split('.').collect();
-        if keys.iter().any(|k| k.is_empty()) {
-            return Err(format!("`{name}`: not a dotted parameter name"));
+        self.set_parameters(&[(name, Some(value.into()))])
+    }
+
+    /// Apply several changes at once (ROS `set_parameters_atomically`): `None` removes a
+    /// key (e.g. `gamma` when switching from jonswap to ittc). All or nothing.
+    pub fn set_parameters(
+        &mut self,
+        changes: &[(&str, Option<ParameterValue>)],
+    ) -> Result<(), String> {
+        let mut root = serde_yaml::to_value(&*self).map_err(|e| e.to_string())?;
+        if root.is_null() {
+            root = Value::Mapping(Default::default());
         }
-        let try_with = |v: Value| -> Result<EnvironmentConfig, String> {
-            let mut root = serde_yaml::to_value(&*self).map_err(|e| e.to_string())?;
-            if root.is_null() {
-                root = Value::Mapping(Default::default());
+        for (name, value) in changes {
+            let path = name.strip_prefix("environment.").unwrap_or(name);
+            let keys: Vec<&str> = path.split('.').collect();
+            if keys.iter().any(|k| k.is_empty()) {
+                return Err(format!("`{name}`: not a dotted parameter name"));
             }
+            let (last, parents) = keys.split_last().expect("split yields one key at least");
             let mut node = &mut root;
-            for k in &keys[..keys.len() - 1] {
+            for k in parents {
                 let map = node
                     .as_mapping_mut()
                     .ok_or_else(|| format!("`{name}`: `{k}` is not inside a section"))?;
@@ -1081,24 +1090,30 @@ impl EnvironmentConfig {
                     *node = Value::Mapping(Default::default());
                 }
             }
-            node.as_mapping_mut()
-                .ok_or_else(|| format!("`{name}`: its parent is not a section"))?
-                .insert(Value::String(keys[keys.len() - 1].to_string()), v);
-            let cfg: EnvironmentConfig = serde_path_to_error::deserialize(root)
-                .map_err(|e| format!("`environment.{}`: {}", e.path(), e.inner()))?;
-            cfg.validate("<ros parameter>", "")
-                .map_err(|e| format!("`{}`: {}", e.key_path, e.message))?;
-            Ok(cfg)
-        };
-        let first = try_with(value.to_yaml());
-        let result = match (&first, &value) {
-            // A ROS double for an integer key (e.g. n_frequencies = 100.0).
-            (Err(_), ParameterValue::Float(x)) if x.fract() == 0.0 && x.abs() < 1e15 => {
-                try_with(Value::Number((*x as i64).into())).or(first)
+            let map = node
+                .as_mapping_mut()
+                .ok_or_else(|| format!("`{name}`: its parent is not a section"))?;
+            let key = Value::String(last.to_string());
+            match value {
+                None => {
+                    map.remove(&key);
+                }
+                // Counts (n_frequencies, n_directions) arrive as ROS doubles too.
+                Some(ParameterValue::Float(x))
+                    if last.starts_with("n_") && x.fract() == 0.0 && x.abs() < 1e15 =>
+                {
+                    map.insert(key, Value::Number((*x as i64).into()));
+                }
+                Some(v) => {
+                    map.insert(key, v.to_yaml());
+                }
             }
-            _ => first,
-        };
-        *self = result?;
+        }
+        let cfg: EnvironmentConfig = serde_path_to_error::deserialize(root)
+            .map_err(|e| format!("`environment.{}`: {}", e.path(), e.inner()))?;
+        cfg.validate("<ros parameter>", "")
+            .map_err(|e| format!("`{}`: {}", e.key_path, e.message))?;
+        *self = cfg;
         Ok(())
     }
 

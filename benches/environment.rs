@@ -42,8 +42,10 @@ fn environment_sample(c: &mut Criterion) {
     let wind = VesselWindConfig::from_vessel_yaml("bench", VESSEL_WIND)
         .unwrap()
         .unwrap();
-    let raos = Arc::new(VesselRaos::default());
-    let mut env = build_environment(&cfg, Some(&wind), Some(raos), 1, "bench", SCENARIO).unwrap();
+    // The RAO tables: none until the RAO engineer's loaders land in this branch; then pass
+    // e.g. the supply vessel's (config/raos/supply_mss_vessel.json) here.
+    let raos: Option<Arc<VesselRaos>> = None;
+    let mut env = build_environment(&cfg, Some(&wind), raos, 1, "bench", SCENARIO).unwrap();
     let nu = Vector6::new(3.0, 0.2, 0.0, 0.01, 0.02, 0.03);
     let mut t = 0.0;
     let mut g = c.benchmark_group("environment");

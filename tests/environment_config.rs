@@ -359,3 +359,43 @@ fn parameters_can_be_listed_and_set_by_dotted_name() {
     let (a, b) = (old.current().unwrap(), new.current().unwrap());
     assert_eq!(a.speed.value(), b.speed.value());
 }
+
+/// The YAML examples in `config::environment`'s documentation (copied into the README).
+fn doc_examples() -> Vec<String> {
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/src/config/environment.rs"
+    ))
+    .unwrap();
+    let mut blocks = Vec::new();
+    let mut current: Option<String> = None;
+    for line in src.lines().filter_map(|l| l.strip_prefix("//!")) {
+        let line = line.strip_prefix(' ').unwrap_or(line);
+        match (&mut current, line.trim()) {
+            (None, "```yaml") => current = Some(String::new()),
+            (Some(_), "```") => blocks.push(current.take().unwrap()),
+            (Some(b), _) => {
+                b.push_str(line);
+                b.push('\n');
+            }
+            _ => {}
+        }
+    }
+    blocks
+}
+
+#[test]
+fn the_documented_schema_examples_are_valid() {
+    let blocks = doc_examples();
+    assert_eq!(blocks.len(), 3, "environment, vessel wind, current load");
+    let mut env = build(&blocks[0], 1).unwrap();
+    let s = env.sample(0.0, &Vector6::zeros(), &Vector6::zeros());
+    assert!(s.wind_ned_mps.norm() > 0.0 && s.current_ned_mps.norm() > 0.0);
+    let vw = VesselWindConfig::from_vessel_yaml("doc", &blocks[1])
+        .unwrap()
+        .unwrap();
+    vw.build("doc", &blocks[1], "wind").unwrap();
+    let v: serde_yaml::Value = serde_yaml::from_str(&blocks[2]).unwrap();
+    let cl: VesselCurrentLoadConfig = serde_yaml::from_value(v["current_load"].clone()).unwrap();
+    cl.build("doc", &blocks[2], "current_load").unwrap();
+}

@@ -19,8 +19,7 @@
 //!       n_frequencies: 50        # default 50, log-spaced bins
 //!       frequency_min_hz: 0.001  # default 0.001
 //!       frequency_max_hz: 0.5    # default 0.5
-//!       length_scale_m: 1800.0   # harris only, default 1800
-//!       surface_drag_coefficient: 0.0026  # harris only, default 0.0026
+//!       # harris only: length_scale_m (default 1800), surface_drag_coefficient (0.0026)
 //!     direction_wander:          # optional Gauss-Markov wander of the direction
 //!       mu_per_s: 0.01           # 1 / correlation time
 //!       sigma_deg_per_sqrt_s: 0.5  # noise intensity (stationary std = sigma / sqrt(2 mu))

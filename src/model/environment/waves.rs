@@ -90,7 +90,8 @@ impl WaveField {
     /// Draw the components (22) of `sea` from `rng`: one frequency at random inside each
     /// bin (so the record does not repeat every 2 pi / d_omega), a uniform phase for each
     /// component. With spreading each (frequency, direction) pair is its own component
-    /// with its own frequency draw, weighted by the normalised D(mu_j) d_mu.
+    /// with its own frequency draw, weighted by the normalised D(mu_j) d_mu; components are
+    /// ordered by direction, then frequency.
     pub fn generate(sea: &SeaState, rng: &mut Rng) -> Self {
         let n = sea.n_frequencies.max(1);
         let d_omega = (sea.omega_max_rad_s - sea.omega_min_rad_s) / n as f64;
@@ -111,9 +112,11 @@ impl WaveField {
                 raw.into_iter().map(|(mu, w)| (mu, w / total)).collect()
             }
         };
+        // Direction-major order: components of one direction are contiguous, so a load
+        // model can reuse its heading interpolation weights along a run of equal directions.
         let mut components = Vec::with_capacity(n * dirs.len());
-        for i in 0..n {
-            for &(mu, weight) in &dirs {
+        for &(mu, weight) in &dirs {
+            for i in 0..n {
                 let omega = sea.omega_min_rad_s + (i as f64 + rng.uniform()) * d_omega;
                 let phase = 2.0 * PI * rng.uniform();
                 components.push(WaveComponent {

@@ -87,11 +87,18 @@ pub struct WaveField {
 }
 
 impl WaveField {
-    /// Draw the components (22) of `sea` from `rng`: one frequency at random inside each
-    /// bin (so the record does not repeat every 2 pi / d_omega), a uniform phase for each
-    /// component. With spreading each (frequency, direction) pair is its own component
-    /// with its own frequency draw, weighted by the normalised D(mu_j) d_mu; components are
-    /// ordered by direction, then frequency.
+    /// Draw the components (22) of `sea` from `rng`, with a uniform random phase each.
+    ///
+    /// Frequencies: the band is cut into `n_frequencies` bins of width d_omega (times
+    /// `n_directions` slots each with spreading, one slot per direction in a random order,
+    /// so that every component has a frequency of its own). Each component's frequency is
+    /// drawn at random inside the central half of its slot: random, so the record does
+    /// not repeat every 2 pi / d_omega, and never closer than half a slot to a neighbour,
+    /// so a record of a few hours has the variance m0 (pairs closer than 1/T in frequency
+    /// would beat more slowly than the record and bias it). Amplitude
+    /// A_k = sqrt(2 S(omega_k) d_omega w_j), w_j = D(mu_j) d_mu normalised to sum to 1,
+    /// all scaled by one factor (~1) so that sum A_k^2 / 2 is the band's m0 exactly.
+    /// Components are ordered by direction, then frequency.
     pub fn generate(sea: &SeaState, rng: &mut Rng) -> Self {
         let n = sea.n_frequencies.max(1);
         let d_omega = (sea.omega_max_rad_s - sea.omega_min_rad_s) / n as f64;
@@ -112,20 +119,40 @@ impl WaveField {
                 raw.into_iter().map(|(mu, w)| (mu, w / total)).collect()
             }
         };
-        // Direction-major order: components of one direction are contiguous, so a load
-        // model can reuse its heading interpolation weights along a run of equal directions.
-        let mut components = Vec::with_capacity(n * dirs.len());
-        for &(mu, weight) in &dirs {
-            for i in 0..n {
-                let omega = sea.omega_min_rad_s + (i as f64 + rng.uniform()) * d_omega;
+        let m = dirs.len();
+        let slot = d_omega / m as f64;
+        let mut by_direction: Vec<Vec<WaveComponent>> = vec![Vec::with_capacity(n); m];
+        let mut order: Vec<usize> = (0..m).collect();
+        for i in 0..n {
+            // Fisher-Yates: which direction takes which slot of this bin.
+            for r in (1..m).rev() {
+                let k = ((rng.uniform() * (r + 1) as f64) as usize).min(r);
+                order.swap(r, k);
+            }
+            for (r, &j) in order.iter().enumerate() {
+                let (mu, weight) = dirs[j];
+                let s = (i * m + r) as f64;
+                let omega = sea.omega_min_rad_s + (s + 0.25 + 0.5 * rng.uniform()) * slot;
                 let phase = 2.0 * PI * rng.uniform();
-                components.push(WaveComponent {
+                by_direction[j].push(WaveComponent {
                     omega_rad_s: omega,
                     amplitude_m: (2.0 * sea.spectrum.density(omega) * d_omega * weight).sqrt(),
                     direction_to_rad: wrap_pi(mean_to + mu),
                     wavenumber_rad_m: omega * omega / GRAVITY_M_S2,
                     phase_rad: phase,
                 });
+            }
+        }
+        let mut components: Vec<WaveComponent> = by_direction.into_iter().flatten().collect();
+        // The random points make sum A_k^2 / 2 a Monte Carlo estimate of the band's m0
+        // (a few % off with few bins on a peaked spectrum); rescale to the band's m0 by
+        // Simpson's rule, so the realised sea has the spectrum's variance for any N.
+        let carried: f64 = components.iter().map(|c| 0.5 * c.amplitude_m.powi(2)).sum();
+        let m0 = band_variance(&sea.spectrum, sea.omega_min_rad_s, sea.omega_max_rad_s);
+        if carried > 0.0 && m0 > 0.0 {
+            let scale = (m0 / carried).sqrt();
+            for c in &mut components {
+                c.amplitude_m *= scale;
             }
         }
         Self::from_components(components)
@@ -172,6 +199,18 @@ impl WaveField {
     }
 }
 
+/// The integral of S over [lo, hi], m^2 (composite Simpson, 4000 panels).
+pub fn band_variance(spectrum: &WaveSpectrum, lo: f64, hi: f64) -> f64 {
+    let n = 4000;
+    let h = (hi - lo) / n as f64;
+    let mut acc = spectrum.density(lo) + spectrum.density(hi);
+    for i in 1..n {
+        let w = if i % 2 == 1 { 4.0 } else { 2.0 };
+        acc += w * spectrum.density(lo + i as f64 * h);
+    }
+    acc * h / 3.0
+}
+
 /// Wrap an angle into (-pi, pi].
 pub fn wrap_pi(a: f64) -> f64 {
     let mut x = (a + PI).rem_euclid(2.0 * PI) - PI;
@@ -184,6 +223,41 @@ pub fn wrap_pi(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn amplitudes_are_sqrt_2_s_d_omega_and_frequencies_stay_apart() {
+        let sea = SeaState {
+            spectrum: WaveSpectrum::jonswap(3.0, 0.7, 3.3).unwrap(),
+            direction_from_rad: 0.5,
+            n_frequencies: 200,
+            omega_min_rad_s: 0.4,
+            omega_max_rad_s: 2.4,
+            spreading: None,
+        };
+        let field = WaveField::generate(&sea, &mut Rng::new(11));
+        let d_omega = 2.0 / 200.0;
+        let c = field.components();
+        assert_eq!(c.len(), 200);
+        let ratio0 =
+            c[100].amplitude_m / (2.0 * sea.spectrum.density(c[100].omega_rad_s) * d_omega).sqrt();
+        assert!(
+            (ratio0 - 1.0).abs() < 0.02,
+            "the variance rescaling is a small correction: {ratio0}"
+        );
+        for (i, k) in c.iter().enumerate() {
+            let a = (2.0 * sea.spectrum.density(k.omega_rad_s) * d_omega).sqrt();
+            assert!(
+                (k.amplitude_m - ratio0 * a).abs() <= 1e-12 * (1.0 + a),
+                "component {i}"
+            );
+            let lo = 0.4 + i as f64 * d_omega;
+            assert!(k.omega_rad_s >= lo + 0.25 * d_omega && k.omega_rad_s <= lo + 0.75 * d_omega);
+            assert!((k.direction_to_rad - wrap_pi(0.5 + PI)).abs() < 1e-12);
+            assert!((k.wavenumber_rad_m - k.omega_rad_s.powi(2) / GRAVITY_M_S2).abs() < 1e-15);
+        }
+        let m0 = band_variance(&sea.spectrum, 0.4, 2.4);
+        assert!((field.variance_m2() / m0 - 1.0).abs() < 1e-12);
+    }
 
     #[test]
     fn spreading_integrates_to_one() {

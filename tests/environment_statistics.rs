@@ -211,3 +211,22 @@ fn gust_variance_matches_the_gust_spectrum() {
         );
     }
 }
+
+#[test]
+fn a_reset_clock_restarts_the_current_process_without_freezing_it() {
+    let mut env = env_from(
+        "  current:\n    speed_mps: 1.0\n    gauss_markov:\n      \
+         speed: {mu_per_s: 0.1, sigma_mps_per_sqrt_s: 0.05, max_mps: 5.0}\n",
+        4,
+    );
+    let (eta, nu) = (Vector6::zeros(), Vector6::zeros());
+    for i in 0..=1000 {
+        env.sample(i as f64, &eta, &nu);
+    }
+    // The simulator restarts at t = 0: the process keeps moving from the first new step on.
+    let before = env.current().unwrap().velocity_ned();
+    let a = env.sample(0.0, &eta, &nu).current_ned_mps;
+    assert_eq!(a, before, "going back in time does not advance the process");
+    let b = env.sample(1.0, &eta, &nu).current_ned_mps;
+    assert_ne!(a, b);
+}

@@ -77,7 +77,8 @@ impl CurrentModel {
             }
             self.update_velocity();
         }
-        if h > 0.0 || self.last_time_s.is_none() {
+        // Time going back (a reset) restarts the clock without advancing the processes.
+        if h != 0.0 || self.last_time_s.is_none() {
             self.last_time_s = Some(time_s);
         }
         self.velocity_ned

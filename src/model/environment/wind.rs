@@ -95,7 +95,8 @@ impl WindModel {
     #[inline]
     pub fn advance(&mut self, time_s: f64) -> (f64, f64) {
         let h = self.last_time_s.map_or(0.0, |t0| time_s - t0);
-        if h > 0.0 || self.last_time_s.is_none() {
+        // Time going back (a reset) restarts the clock without advancing the processes.
+        if h != 0.0 || self.last_time_s.is_none() {
             self.last_time_s = Some(time_s);
         }
         let mut direction = self.direction_from_rad;

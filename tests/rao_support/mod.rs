@@ -1,0 +1,46 @@
+//! Helpers shared by the RAO and wave-load tests: where the shared reference data is,
+//! scratch files for bad-input cases.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// The shared/ folder: `VESSEL_SIM_SHARED`, else `<repo>/../shared`, else `/work/shared`.
+pub fn shared_dir() -> PathBuf {
+    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
+        return PathBuf::from(p);
+    }
+    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
+    if beside.join("data").is_dir() {
+        return beside;
+    }
+    PathBuf::from("/work/shared")
+}
+
+pub fn raos_dir() -> PathBuf {
+    shared_dir().join("data/raos")
+}
+
+/// The repository's own config/ folder.
+pub fn repo_config() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("config")
+}
+
+/// A fresh scratch directory for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vessel_sim_rao_{}_{}", name, std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The C33 (heave) entry of a WAMIT .hst file, nondimensional.
+pub fn hst_c33(path: &Path) -> f64 {
+    let text = std::fs::read_to_string(path).unwrap();
+    for l in text.lines() {
+        let c: Vec<f64> = l.split_whitespace().map(|f| f.parse().unwrap()).collect();
+        if c.len() == 3 && c[0] == 3.0 && c[1] == 3.0 {
+            return c[2];
+        }
+    }
+    panic!("no C33 in {}", path.display());
+}

@@ -156,7 +156,16 @@ impl VesselWaveConfig {
                 .location()
                 .map(|l| l.line())
                 .or_else(|| super::error::locate_line(text, &path));
-            ConfigError::new(origin, line, &path, e.inner().to_string())
+            // serde_yaml's text repeats the path and the position; keep the reason.
+            let mut msg = e.inner().to_string();
+            if let Some(i) = msg.find(" at line ") {
+                msg.truncate(i);
+            }
+            let msg = match msg.split_once(": ") {
+                Some((head, rest)) if !head.contains(' ') => rest.to_string(),
+                _ => msg,
+            };
+            ConfigError::new(origin, line, &path, msg)
         })?;
         Ok(doc.waves)
     }

@@ -102,10 +102,11 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
     let de = &mut serde_json::Deserializer::from_str(&text);
     let v: MssVessel = serde_path_to_error::deserialize(de).map_err(|e| {
         let line = e.inner().line();
+        let path = e.path().to_string();
         ConfigError::new(
             &file,
             (line > 0).then_some(line),
-            &e.path().to_string(),
+            if path == "." { "" } else { &path },
             format!(
                 "{} (expected an MSS vessel JSON with main.rho, main.g, headings_rad, \
                  forceRAO.w/amp/phase and optionally driftfrc.w/amp)",

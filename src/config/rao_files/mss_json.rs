@@ -27,7 +27,7 @@ struct MssForceRao {
 struct MssDrift {
     #[serde(default)]
     w: Option<Vec<f64>>,
-    /// [3 (surge, sway, yaw) or 6][freq][heading]
+    /// [3 or 6][freq][heading]: rows 0, 1, 2 = surge, sway, yaw (MSS), others zero
     amp: Vec<Vec<Vec<f64>>>,
 }
 
@@ -144,8 +144,18 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
             let w = d.w.clone().unwrap_or_else(|| f.w.clone());
             check_shape(&d.amp, &[3, DOF], w.len(), nh, "driftfrc.amp")
                 .map_err(|m| err("driftfrc", m))?;
-            // Three rows are surge, sway, yaw (MSS's convention).
-            let dofs: &[usize] = if d.amp.len() == 3 { &[0, 1, 5] } else { &[0, 1, 2, 3, 4, 5] };
+            // MSS keeps surge, sway, yaw in the first three rows (veres2vessel pads six
+            // rows with zeros): more non-zero rows would be ambiguous.
+            if let Some(r) = (3..d.amp.len()).find(|r| d.amp[*r].iter().flatten().any(|v| *v != 0.0)) {
+                return Err(err(
+                    "driftfrc",
+                    format!(
+                        "driftfrc.amp[{r}] is not zero: MSS drift tables hold surge, sway, yaw \
+                         in rows 0..2 and nothing else"
+                    ),
+                ));
+            }
+            let dofs: &[usize] = &[0, 1, 5];
             let mut values = Vec::with_capacity(w.len() * nh);
             for i in 0..w.len() {
                 for j in 0..nh {

@@ -1,6 +1,75 @@
-use criterion::{criterion_group, criterion_main, Criterion};
+//! First-order + Newman drift wave loads: 200 components x 6 DOF per evaluation, on the
+//! supply vessel's MSS table (36 x 36) and the Otter's Froude-Krylov table (100 x 72).
+//! Throughput is reported in evaluations per second ("elem/s").
 
-fn placeholder(_c: &mut Criterion) {}
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::path::Path;
+use std::sync::Arc;
 
-criterion_group!(benches, placeholder);
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use vessel_sim::config::rao_files::read_mss_json;
+use vessel_sim::model::environment::rao::froude_krylov::{froude_krylov_raos, BoxPontoon};
+use vessel_sim::model::environment::rao::VesselRaos;
+use vessel_sim::model::environment::wave_loads::WaveLoadModel;
+use vessel_sim::model::environment::waves::WaveComponent;
+use vessel_sim::model::rng::Rng;
+use vessel_sim::model::Vector6;
+
+/// 40 frequencies x 5 directions, random frequencies and phases.
+fn components() -> Vec<WaveComponent> {
+    let mut rng = Rng::new(1);
+    let mut out = Vec::with_capacity(200);
+    for i in 0..40 {
+        for m in 0..5 {
+            let omega = 0.3 + 0.04 * (i as f64 + rng.uniform());
+            out.push(WaveComponent {
+                omega_rad_s: omega,
+                amplitude_m: 0.1,
+                direction_to_rad: PI + 0.4 * (m as f64 - 2.0),
+                wavenumber_rad_m: omega * omega / 9.81,
+                phase_rad: rng.uniform_in(0.0, 2.0 * PI),
+            });
+        }
+    }
+    out
+}
+
+fn bench_table(c: &mut Criterion, name: &str, raos: Arc<VesselRaos>) {
+    let comps = components();
+    let mut model = WaveLoadModel::new(raos, &comps);
+    let mut group = c.benchmark_group("wave_loads");
+    group.throughput(Throughput::Elements(1));
+    let mut t = 0.0;
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            t += 0.05;
+            // A craft sailing and yawing: the heading interpolation changes every call.
+            let eta = Vector6::new(3.0 * t, 0.5 * t, 0.0, 0.0, 0.0, 0.3 * (0.01 * t).sin());
+            black_box(model.evaluate(&comps, black_box(t), &eta, &Vector6::zeros()))
+        })
+    });
+    group.finish();
+}
+
+fn wave_loads(c: &mut Criterion) {
+    let supply = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/raos/supply_mss_vessel.json");
+    bench_table(
+        c,
+        "supply_200_components_first_order_and_drift",
+        Arc::new(read_mss_json(&supply).unwrap()),
+    );
+    let p = |y| BoxPontoon {
+        length_m: 2.0,
+        beam_m: 0.1875,
+        draft_m: 0.104,
+        x_m: -0.2,
+        y_m: y,
+    };
+    let freqs: Vec<f64> = (0..100).map(|i| 0.1 + 0.1 * i as f64).collect();
+    let otter = froude_krylov_raos(&[p(-0.395), p(0.395)], &freqs, 72, 1025.0, 9.81).unwrap();
+    bench_table(c, "otter_fk_200_components_first_order", Arc::new(otter));
+}
+
+criterion_group!(benches, wave_loads);
 criterion_main!(benches);

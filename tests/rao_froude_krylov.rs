@@ -2,14 +2,16 @@
 //! nothing), port/starboard symmetry, and Capytaine's panel-integrated Froude-Krylov
 //! force for the 20 x 8 x 3 m barge as an independent peer.
 
+// DOF-indexed tables side by side read clearer with indices.
+#![allow(clippy::needless_range_loop)]
+
 mod rao_support;
 
 use std::f64::consts::PI;
 
 use rao_support::raos_dir;
 use vessel_sim::config::rao_files::{
-    load_vessel_raos_with_text, read_wamit_excitation, FirstColumn, VesselWaveConfig,
-    WamitScaling,
+    load_vessel_raos_with_text, read_wamit_excitation, FirstColumn, VesselWaveConfig, WamitScaling,
 };
 use vessel_sim::model::environment::rao::froude_krylov::{froude_krylov_force, BoxPontoon};
 use vessel_sim::model::environment::rao::{Complex, MIRROR_Y_SIGN};
@@ -64,7 +66,12 @@ fn long_waves_give_the_hydrostatic_loads() {
         let f = froude_krylov_force(&boxes, omega, beta, RHO, G);
         // Heave: the crest lifts the hull (z down), -rho g A_wp per metre.
         let c33 = RHO * G * a_wp;
-        assert!((f[2] + c33).norm() <= 1e-3 * c33, "heave {} vs {}", f[2], -c33);
+        assert!(
+            (f[2] + c33).norm() <= 1e-3 * c33,
+            "heave {} vs {}",
+            f[2],
+            -c33
+        );
         // Roll and pitch: the wave slope tilts the water under a hull whose restoring is
         // rho g (I_wp - V z_B) (buoyancy part): K = C44 * (i ky A), M = -C55 * (i kx A)
         // (slope of the wave surface in the roll and pitch senses).
@@ -73,12 +80,21 @@ fn long_waves_give_the_hydrostatic_loads() {
         let (kx, ky) = (k * beta.cos(), k * beta.sin());
         let k_expect = Complex::new(0.0, ky) * c44;
         let scale = c44 * k;
-        assert!((f[3] - k_expect).norm() <= 1e-3 * scale, "{beta_deg}: roll {} vs {}", f[3], k_expect);
+        assert!(
+            (f[3] - k_expect).norm() <= 1e-3 * scale,
+            "{beta_deg}: roll {} vs {}",
+            f[3],
+            k_expect
+        );
         // Pitch: the lift at the flotation centre x_f (M = -x F_z, the waterplane's first
         // moment) plus the slope term.
         let x_f = boxes[0].x_m;
         let m0 = RHO * G * a_wp * x_f;
-        assert!((f[4].re - m0).abs() <= 1e-3 * m0.abs(), "{beta_deg}: pitch {} vs {m0}", f[4]);
+        assert!(
+            (f[4].re - m0).abs() <= 1e-3 * m0.abs(),
+            "{beta_deg}: pitch {} vs {m0}",
+            f[4]
+        );
         let m_slope = -kx * c55;
         assert!(
             (f[4].im - m_slope).abs() <= 1e-3 * c55 * k,
@@ -86,11 +102,22 @@ fn long_waves_give_the_hydrostatic_loads() {
             f[4].im
         );
         // Surge and sway: the pressure difference over the ends (sides): rho g V i kx (ky).
-        let vol: f64 = boxes.iter().map(|b| b.length_m * b.beam_m * b.draft_m).sum();
+        let vol: f64 = boxes
+            .iter()
+            .map(|b| b.length_m * b.beam_m * b.draft_m)
+            .sum();
         let fx = Complex::new(0.0, kx) * (RHO * G * vol);
         let fy = Complex::new(0.0, ky) * (RHO * G * vol);
-        assert!((f[0] - fx).norm() <= 1e-3 * RHO * G * vol * k, "surge {} vs {fx}", f[0]);
-        assert!((f[1] - fy).norm() <= 1e-3 * RHO * G * vol * k, "sway {} vs {fy}", f[1]);
+        assert!(
+            (f[0] - fx).norm() <= 1e-3 * RHO * G * vol * k,
+            "surge {} vs {fx}",
+            f[0]
+        );
+        assert!(
+            (f[1] - fy).norm() <= 1e-3 * RHO * G * vol * k,
+            "sway {} vs {fy}",
+            f[1]
+        );
     }
 }
 
@@ -108,8 +135,16 @@ fn one_pontoon_off_centre_gives_waterplane_first_moments() {
     let a = b.length_m * b.beam_m;
     let fz = -RHO * G * a;
     // K = y F_z, M = -x F_z (Fossen: z down, r x F).
-    assert!((f[3].re - b.y_m * fz).abs() <= 1e-4 * (b.y_m * fz).abs(), "roll {}", f[3]);
-    assert!((f[4].re + b.x_m * fz).abs() <= 1e-4 * (b.x_m * fz).abs(), "pitch {}", f[4]);
+    assert!(
+        (f[3].re - b.y_m * fz).abs() <= 1e-4 * (b.y_m * fz).abs(),
+        "roll {}",
+        f[3]
+    );
+    assert!(
+        (f[4].re + b.x_m * fz).abs() <= 1e-4 * (b.x_m * fz).abs(),
+        "pitch {}",
+        f[4]
+    );
 }
 
 #[test]
@@ -126,9 +161,16 @@ fn short_waves_excite_nothing() {
         for beta_deg in [0.0_f64, 30.0, 45.0, 90.0, 180.0, 300.0] {
             let f = froude_krylov_force(&boxes, omega, beta_deg.to_radians(), RHO, G);
             let side = RHO * G * faces / k;
-            assert!(f[0].norm() <= side && f[1].norm() <= side, "{omega} {beta_deg}: {f:?}");
+            assert!(
+                f[0].norm() <= side && f[1].norm() <= side,
+                "{omega} {beta_deg}: {f:?}"
+            );
             let bottom = RHO * G * a_wp * (-k * boxes[0].draft_m).exp();
-            assert!(f[2].norm() <= bottom * 1.000001, "{omega} {beta_deg}: heave {}", f[2]);
+            assert!(
+                f[2].norm() <= bottom * 1.000001,
+                "{omega} {beta_deg}: heave {}",
+                f[2]
+            );
             if omega >= 160.0 {
                 for (d, x) in f.iter().enumerate() {
                     assert!(x.norm() < 0.01 * c33, "{omega} {beta_deg} dof {d}: {x}");
@@ -151,13 +193,20 @@ fn catamaran_is_symmetric_port_starboard() {
             let scale = a.iter().map(|x| x.norm()).fold(0.0, f64::max);
             for d in 0..6 {
                 let diff = (a[d] - b[d] * MIRROR_Y_SIGN[d]).norm();
-                assert!(diff <= 1e-9 * scale.max(1.0), "omega {omega} beta {beta_deg} dof {d}");
+                assert!(
+                    diff <= 1e-9 * scale.max(1.0),
+                    "omega {omega} beta {beta_deg} dof {d}"
+                );
             }
             // Head and following seas have no sway, roll or yaw.
         }
         let h = raos.force.interpolate(omega, PI);
         for d in [1, 3, 5] {
-            assert!(h[d].norm() < 1e-9 * h[2].norm().max(1.0), "head sea dof {d}: {}", h[d]);
+            assert!(
+                h[d].norm() < 1e-9 * h[2].norm().max(1.0),
+                "head sea dof {d}: {}",
+                h[d]
+            );
         }
     }
     // The table reproduces the closed form between its grid points.
@@ -165,7 +214,12 @@ fn catamaran_is_symmetric_port_starboard() {
     let table = raos.force.interpolate(1.234, 0.9);
     for d in 0..6 {
         let scale = exact.iter().map(|x| x.norm()).fold(0.0, f64::max);
-        assert!((exact[d] - table[d]).norm() <= 0.01 * scale, "dof {d}: {} vs {}", exact[d], table[d]);
+        assert!(
+            (exact[d] - table[d]).norm() <= 0.01 * scale,
+            "dof {d}: {} vs {}",
+            exact[d],
+            table[d]
+        );
     }
 }
 
@@ -213,9 +267,8 @@ fn barge_matches_capytaine_froude_krylov() {
 fn panel_integration(b: &BoxPontoon, omega: f64, beta: f64, n: [usize; 3]) -> [Complex<f64>; 6] {
     let k = omega * omega / G;
     let (kx, ky) = (k * beta.cos(), k * beta.sin());
-    let p = |x: f64, y: f64, z: f64| {
-        Complex::from_polar(RHO * G * (-k * z).exp(), -(kx * x + ky * y))
-    };
+    let p =
+        |x: f64, y: f64, z: f64| Complex::from_polar(RHO * G * (-k * z).exp(), -(kx * x + ky * y));
     let (x0, y0) = (b.x_m - b.length_m / 2.0, b.y_m - b.beam_m / 2.0);
     let (dx, dy, dz) = (
         b.length_m / n[0] as f64,
@@ -238,7 +291,11 @@ fn panel_integration(b: &BoxPontoon, omega: f64, beta: f64, n: [usize; 3]) -> [C
     let mid = |o: f64, d: f64, i: usize| o + (i as f64 + 0.5) * d;
     for i in 0..n[0] {
         for j in 0..n[1] {
-            add([mid(x0, dx, i), mid(y0, dy, j), b.draft_m], [0.0, 0.0, 1.0], dx * dy);
+            add(
+                [mid(x0, dx, i), mid(y0, dy, j), b.draft_m],
+                [0.0, 0.0, 1.0],
+                dx * dy,
+            );
         }
         for m in 0..n[2] {
             let (x, z) = (mid(x0, dx, i), mid(0.0, dz, m));

@@ -2,6 +2,9 @@
 //! loads with physically sound long-wave and drift values, bad files are refused with
 //! file:line and the reason.
 
+// DOF-indexed tables side by side read clearer with indices.
+#![allow(clippy::needless_range_loop)]
+
 mod rao_support;
 
 use std::f64::consts::PI;
@@ -82,7 +85,10 @@ fn fpso_wamit_equals_mss_conversion() {
     // physically in `mirrored_drift_is_the_mirror_image`.
     let mut worst_drift: f64 = 0.0;
     for (r, dof) in [0usize, 1, 5].iter().enumerate() {
-        let max = damp[r].iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let max = damp[r]
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
         for i in 0..w.len() {
             for j in 0..=18 {
                 let x = drift.at(i, j)[*dof];
@@ -92,7 +98,9 @@ fn fpso_wamit_equals_mss_conversion() {
         }
     }
     assert!(worst_drift <= 1e-6, "drift relative error {worst_drift}");
-    println!("FPSO vs MSS: amplitude {worst_amp:e}, phase {worst_phase:e} rad, drift {worst_drift:e}");
+    println!(
+        "FPSO vs MSS: amplitude {worst_amp:e}, phase {worst_phase:e} rad, drift {worst_drift:e}"
+    );
 }
 
 /// Long waves: the heave excitation tends to the hydrostatic -rho g A_wp (z down: an
@@ -127,9 +135,17 @@ fn assert_head_sea_drift_astern(raos: &VesselRaos, name: &str) {
         .filter(|i| d.freqs_rad_s[*i] <= omega_max)
         .map(|i| d.at(i, j)[0])
         .collect();
-    let peak = surge.iter().fold(0.0_f64, |m, v| if v.abs() > m.abs() { *v } else { m });
-    assert!(peak < 0.0, "{name}: largest head-sea surge drift {peak} should be < 0");
-    assert!(surge.iter().sum::<f64>() < 0.0, "{name}: head-sea surge drift on balance");
+    let peak = surge
+        .iter()
+        .fold(0.0_f64, |m, v| if v.abs() > m.abs() { *v } else { m });
+    assert!(
+        peak < 0.0,
+        "{name}: largest head-sea surge drift {peak} should be < 0"
+    );
+    assert!(
+        surge.iter().sum::<f64>() < 0.0,
+        "{name}: head-sea surge drift on balance"
+    );
 }
 
 #[test]
@@ -145,7 +161,11 @@ fn every_shared_data_set_loads() {
             "waves:\n  format: wamit\n  stem: {folder}/{stem}\n  ulen_m: 1.0\n  rho_kg_m3: 1025\n  g_mps2: {g}\n"
         );
         let r = load(&yaml, &raos).unwrap_or_else(|e| panic!("{folder}: {e}"));
-        assert_eq!(r.force.headings_rad.len(), 36, "{folder}: mirrored to the whole circle");
+        assert_eq!(
+            r.force.headings_rad.len(),
+            36,
+            "{folder}: mirrored to the whole circle"
+        );
         let c33 = hst_c33(&raos.join(folder).join(format!("{stem}.hst"))) * 1025.0 * g;
         assert_long_wave_heave(&r, c33, tol, folder);
         assert!(r.drift.is_some(), "{folder}: .9 found from the stem");
@@ -207,28 +227,51 @@ fn wrong_format_files_are_refused_with_line_and_reason() {
     let dir = raos_dir();
     let s = scaling(1025.0, 9.81);
     // An added-mass file as excitation.
-    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso.1"), &s).map(|_| ()).unwrap_err();
+    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso.1"), &s)
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
     assert_eq!(e.line, Some(1), "{e}");
-    assert!(e.message.contains("expected 7") && e.message.contains(".1"), "{e}");
+    assert!(
+        e.message.contains("expected 7") && e.message.contains(".1"),
+        "{e}"
+    );
     // A drift file as excitation and an excitation file as drift.
-    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso.9"), &s).map(|_| ()).unwrap_err();
+    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso.9"), &s)
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
     assert_eq!(e.line, Some(1));
     assert!(e.message.contains(".8/.9"), "{e}");
-    let e = read_wamit_drift(&dir.join("mss_fpso/fpso.3"), &s).map(|_| ()).unwrap_err();
+    let e = read_wamit_drift(&dir.join("mss_fpso/fpso.3"), &s)
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
     assert!(e.line == Some(1) && e.message.contains("expected 8"), "{e}");
     // A JSON given to the WAMIT reader, a WAMIT file given to the JSON reader.
-    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso_mss_vessel.json"), &s).map(|_| ()).unwrap_err();
+    let e = read_wamit_excitation(&dir.join("mss_fpso/fpso_mss_vessel.json"), &s)
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
-    assert!(e.line == Some(1) && e.message.contains("not a number"), "{e}");
-    let e = read_mss_json(&dir.join("mss_fpso/fpso.3")).map(|_| ()).unwrap_err();
+    assert!(
+        e.line == Some(1) && e.message.contains("not a number"),
+        "{e}"
+    );
+    let e = read_mss_json(&dir.join("mss_fpso/fpso.3"))
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
-    assert!(e.line == Some(1) && e.message.contains("MSS vessel JSON"), "{e}");
+    assert!(
+        e.line == Some(1) && e.message.contains("MSS vessel JSON"),
+        "{e}"
+    );
     // A JSON with the right syntax but a missing table: the key path is named.
     let tmp = scratch("json");
-    let p = write(&tmp, "bad.json", "{\n \"main\": {\"rho\": 1025, \"g\": 9.81},\n \"headings_rad\": [0]\n}\n");
+    let p = write(
+        &tmp,
+        "bad.json",
+        "{\n \"main\": {\"rho\": 1025, \"g\": 9.81},\n \"headings_rad\": [0]\n}\n",
+    );
     let e = read_mss_json(&p).map(|_| ()).unwrap_err();
     println!("refused: {e}");
     assert!(e.message.contains("forceRAO"), "{e}");
@@ -240,7 +283,10 @@ fn wrong_format_files_are_refused_with_line_and_reason() {
     );
     let e = read_mss_json(&p).map(|_| ()).unwrap_err();
     println!("refused: {e}");
-    assert!(e.message.contains("forceRAO.amp[3][0]") && e.line == Some(2), "{e}");
+    assert!(
+        e.message.contains("forceRAO.amp[3][0]") && e.line == Some(2),
+        "{e}"
+    );
 }
 
 #[test]
@@ -275,7 +321,10 @@ fn truncated_and_garbled_files_are_refused_with_line() {
     // A digit changed: Mod no longer agrees with Re, Im.
     let mut g: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
     let cols: Vec<&str> = lines[200].split_whitespace().collect();
-    let changed = format!("  {}  {}  {}  9.999999E+05  {}  {}  {}", cols[0], cols[1], cols[2], cols[4], cols[5], cols[6]);
+    let changed = format!(
+        "  {}  {}  {}  9.999999E+05  {}  {}  {}",
+        cols[0], cols[1], cols[2], cols[4], cols[5], cols[6]
+    );
     g[200] = changed;
     let p = write(&tmp, "digit.3", &(g.join("\n") + "\n"));
     let e = read_wamit_excitation(&p, &s).map(|_| ()).unwrap_err();
@@ -311,9 +360,16 @@ fn heading_tables_with_gaps_are_refused() {
     let p = write(&tmp, "hole.3", &(kept.join("\n") + "\n"));
     let e = read_wamit_excitation(&p, &s).map(|_| ()).unwrap_err();
     println!("refused: {e}");
-    assert!(e.message.contains("gaps") && e.message.contains("40"), "{e}");
+    assert!(
+        e.message.contains("gaps") && e.message.contains("40"),
+        "{e}"
+    );
     let line = e.line.expect("a line");
-    assert_eq!(per(kept[line - 1]), target, "{e}: the line is in the period with the hole");
+    assert_eq!(
+        per(kept[line - 1]),
+        target,
+        "{e}: the line is in the period with the hole"
+    );
     // Headings 0..90 deg only: neither a half circle nor the whole one.
     let kept: Vec<&str> = lines.iter().copied().filter(|l| beta(l) <= 90.0).collect();
     let p = write(&tmp, "quarter.3", &(kept.join("\n") + "\n"));
@@ -334,13 +390,17 @@ fn bad_waves_sections_are_refused_with_line_and_key() {
     let base = raos_dir();
     // Unknown key.
     let yaml = "name: x\nwaves:\n  format: mss_json\n  fiel: a.json\n";
-    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml").map(|_| ()).unwrap_err();
+    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml")
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
     assert_eq!(e.line, Some(4), "{e}");
     assert!(e.message.contains("fiel"), "{e}");
     // Unknown format.
     let yaml = "waves:\n  format: nemoh\n";
-    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml").map(|_| ()).unwrap_err();
+    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml")
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
     assert_eq!(e.line, Some(2), "{e}");
     assert!(e.message.contains("nemoh"), "{e}");
@@ -353,7 +413,10 @@ fn bad_waves_sections_are_refused_with_line_and_key() {
     let yaml = "waves:\n  format: wamit\n  stem: mss_fpso/fpso\n  ulen_m: 1.0\n  g_mps2: 9.81\n";
     let e = load(yaml, &base).map(|_| ()).unwrap_err();
     println!("refused: {e}");
-    assert!(e.key_path == "waves.rho_kg_m3" && e.message.contains("required"), "{e}");
+    assert!(
+        e.key_path == "waves.rho_kg_m3" && e.message.contains("required"),
+        "{e}"
+    );
     // Stem and excitation both.
     let yaml = "waves:\n  format: wamit\n  stem: mss_fpso/fpso\n  excitation: mss_fpso/fpso.3\n  ulen_m: 1\n  rho_kg_m3: 1025\n  g_mps2: 9.81\n";
     let e = load(yaml, &base).map(|_| ()).unwrap_err();
@@ -363,7 +426,10 @@ fn bad_waves_sections_are_refused_with_line_and_key() {
     let yaml = "waves:\n  format: mss_json\n  file: nowhere.json\n";
     let e = load(yaml, &base).map(|_| ()).unwrap_err();
     println!("refused: {e}");
-    assert!(e.message.contains("cannot read") && e.key_path == "waves.file", "{e}");
+    assert!(
+        e.message.contains("cannot read") && e.key_path == "waves.file",
+        "{e}"
+    );
     // A negative pontoon beam: its line and key path.
     let yaml = "waves:\n  format: froude_krylov_pontoons\n  rho_kg_m3: 1025\n  g_mps2: 9.81\n  pontoons:\n    - length_m: 2\n      beam_m: 0.2\n      draft_m: 0.1\n      x_m: 0\n      y_m: -0.4\n    - length_m: 2\n      beam_m: -0.2\n      draft_m: 0.1\n      x_m: 0\n      y_m: 0.4\n";
     let e = load(yaml, &base).map(|_| ()).unwrap_err();
@@ -372,9 +438,14 @@ fn bad_waves_sections_are_refused_with_line_and_key() {
     assert_eq!(e.line, Some(12), "{e}");
     // A wrong type inside a pontoon: serde's path and line.
     let yaml = "waves:\n  format: froude_krylov_pontoons\n  pontoons:\n    - {length_m: 2, beam_m: wide, draft_m: 0.1, x_m: 0, y_m: 0}\n";
-    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml").map(|_| ()).unwrap_err();
+    let e = VesselWaveConfig::from_yaml(yaml, "v.yaml")
+        .map(|_| ())
+        .unwrap_err();
     println!("refused: {e}");
-    assert!(e.key_path.contains("pontoons[0].beam_m") && e.line == Some(4), "{e}");
+    assert!(
+        e.key_path.contains("pontoons[0].beam_m") && e.line == Some(4),
+        "{e}"
+    );
 }
 
 /// A 0..180 deg table completed for a symmetric hull: the drift at -beta is the mirror image
@@ -388,7 +459,14 @@ fn mirrored_drift_is_the_mirror_image() {
     for i in 0..d.freqs_rad_s.len() {
         for j in 1..nh / 2 {
             let (a, b) = (d.at(i, j), d.at(i, nh - j));
-            for (k, s) in [(0usize, 1.0), (1, -1.0), (2, 1.0), (3, -1.0), (4, 1.0), (5, -1.0)] {
+            for (k, s) in [
+                (0usize, 1.0),
+                (1, -1.0),
+                (2, 1.0),
+                (3, -1.0),
+                (4, 1.0),
+                (5, -1.0),
+            ] {
                 assert!((a[k] - s * b[k]).abs() <= 1e-12 * a[k].abs().max(1.0));
             }
         }

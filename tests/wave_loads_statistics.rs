@@ -2,6 +2,9 @@
 //! are dimensional, so F2 already holds rho g), Newman's O(N) form equals the double sum,
 //! a regular wave reproduces the table, the craft's motion gives the encounter frequency.
 
+// DOF-indexed tables side by side read clearer with indices.
+#![allow(clippy::needless_range_loop)]
+
 mod rao_support;
 
 use std::f64::consts::PI;
@@ -78,7 +81,11 @@ fn run(
         sq += l.first_order.component_mul(&l.first_order);
     }
     let nf = n as f64;
-    (m1 / nf, m2 / nf, sq / nf - (m1 / nf).component_mul(&(m1 / nf)))
+    (
+        m1 / nf,
+        m2 / nf,
+        sq / nf - (m1 / nf).component_mul(&(m1 / nf)),
+    )
 }
 
 #[test]
@@ -120,10 +127,19 @@ fn long_run_mean_drift_is_sum_of_f2_a_squared() {
             }
             if variance[d] > 0.0 && d != 3 {
                 let sd = variance[d].sqrt();
-                assert!(m1[d].abs() < 0.02 * sd, "dof {d}: first order mean {}", m1[d]);
+                assert!(
+                    m1[d].abs() < 0.02 * sd,
+                    "dof {d}: first order mean {}",
+                    m1[d]
+                );
                 let rel = (var1[d] - variance[d]).abs() / variance[d];
                 println!("  dof {d}: first-order variance relative error {rel:.4}");
-                assert!(rel <= 0.05, "dof {d}: variance {} vs {}", var1[d], variance[d]);
+                assert!(
+                    rel <= 0.05,
+                    "dof {d}: variance {} vs {}",
+                    var1[d],
+                    variance[d]
+                );
             }
         }
         if spread.len() == 1 {
@@ -159,7 +175,9 @@ fn regular_wave_reproduces_the_table() {
     let f2 = json["driftfrc"]["amp"][0][i][j].as_f64().unwrap();
     for t in [0.0, 1.3, 7.7, 100.1] {
         let l = model.evaluate(&[c], t, &eta, &Vector6::zeros());
-        let theta = omega * t - c.wavenumber_rad_m * (n * c.direction_to_rad.cos() + e * c.direction_to_rad.sin()) + c.phase_rad;
+        let theta = omega * t
+            - c.wavenumber_rad_m * (n * c.direction_to_rad.cos() + e * c.direction_to_rad.sin())
+            + c.phase_rad;
         for d in 0..6 {
             let amp = json["forceRAO"]["amp"][d][i][j].as_f64().unwrap();
             let ph = json["forceRAO"]["phase"][d][i][j].as_f64().unwrap();
@@ -172,9 +190,19 @@ fn regular_wave_reproduces_the_table() {
         }
         // One component: the Newman drift is its mean drift, constant.
         // (driftfrc.w is forceRAO.w rounded to 4 digits: a hair off the grid point.)
-        assert!((l.drift[0] - f2 * 1.5 * 1.5).abs() <= 2e-3 * f2.abs(), "{} vs {}", l.drift[0], f2 * 2.25);
+        assert!(
+            (l.drift[0] - f2 * 1.5 * 1.5).abs() <= 2e-3 * f2.abs(),
+            "{} vs {}",
+            l.drift[0],
+            f2 * 2.25
+        );
         let yaw = json["driftfrc"]["amp"][2][i][j].as_f64().unwrap();
-        assert!((l.drift[5] - yaw * 1.5 * 1.5).abs() <= 2e-3 * yaw.abs(), "yaw {} vs {}", l.drift[5], yaw * 2.25);
+        assert!(
+            (l.drift[5] - yaw * 1.5 * 1.5).abs() <= 2e-3 * yaw.abs(),
+            "yaw {} vs {}",
+            l.drift[5],
+            yaw * 2.25
+        );
     }
 }
 
@@ -205,11 +233,17 @@ fn newman_form_equals_the_double_sum() {
             let mut sum = 0.0;
             for (a, ca) in comps.iter().enumerate() {
                 for (b, cb) in comps.iter().enumerate() {
-                    sum += ca.amplitude_m * cb.amplitude_m * 0.5 * (tkk[a][d] + tkk[b][d])
+                    sum += ca.amplitude_m
+                        * cb.amplitude_m
+                        * 0.5
+                        * (tkk[a][d] + tkk[b][d])
                         * (theta[a] - theta[b]).cos();
                 }
             }
-            assert!((l.drift[d] - sum).abs() <= 1e-9 * sum.abs().max(1.0), "t {t} dof {d}");
+            assert!(
+                (l.drift[d] - sum).abs() <= 1e-9 * sum.abs().max(1.0),
+                "t {t} dof {d}"
+            );
         }
     }
 }
@@ -217,11 +251,15 @@ fn newman_form_equals_the_double_sum() {
 #[test]
 fn encounter_frequency_matches_mss_and_arises_from_motion() {
     // Eq. (25) against MSS's encounter.m.
-    let csv = std::fs::read_to_string(shared_dir().join("data/fossen/encounter_frequency_mss.csv")).unwrap();
+    let csv = std::fs::read_to_string(shared_dir().join("data/fossen/encounter_frequency_mss.csv"))
+        .unwrap();
     for line in csv.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         let we = encounter_frequency(v[0], v[1], v[2].to_radians(), 9.81);
-        assert!((we - v[3]).abs() <= 1e-12 * v[3].abs().max(1.0), "{line}: {we}");
+        assert!(
+            (we - v[3]).abs() <= 1e-12 * v[3].abs().max(1.0),
+            "{line}: {we}"
+        );
     }
     // A craft sailing at U through one component: the load's zero crossings count omega_e.
     let raos = supply();
@@ -265,13 +303,26 @@ fn loads_depend_on_the_relative_heading_only() {
     let comps = sea(11, 20, 1.0, &[-0.5, 0.0, 0.5]);
     let turned: Vec<WaveComponent> = comps
         .iter()
-        .map(|c| WaveComponent { direction_to_rad: c.direction_to_rad + 2.0, ..*c })
+        .map(|c| WaveComponent {
+            direction_to_rad: c.direction_to_rad + 2.0,
+            ..*c
+        })
         .collect();
     let mut a = WaveLoadModel::new(raos.clone(), &comps);
     let mut b = WaveLoadModel::new(raos.clone(), &turned);
     for t in [0.0, 5.5, 77.0] {
-        let la = a.evaluate(&comps, t, &Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.1), &Vector6::zeros());
-        let lb = b.evaluate(&turned, t, &Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 2.1), &Vector6::zeros());
+        let la = a.evaluate(
+            &comps,
+            t,
+            &Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.1),
+            &Vector6::zeros(),
+        );
+        let lb = b.evaluate(
+            &turned,
+            t,
+            &Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 2.1),
+            &Vector6::zeros(),
+        );
         assert!((la.first_order - lb.first_order).amax() <= 1e-6 * la.first_order.amax());
         assert!((la.drift - lb.drift).amax() <= 1e-6 * la.drift.amax());
     }

@@ -262,7 +262,10 @@ pub fn load_vessel_raos_with_text(
     match cfg.format {
         WaveDataFormat::MssJson => {
             let Some(f) = &cfg.file else {
-                return Err(at("file", "`file` is required for format `mss_json`".into()));
+                return Err(at(
+                    "file",
+                    "`file` is required for format `mss_json`".into(),
+                ));
             };
             read_mss_json(&resolve(f)).map_err(from_key("file"))
         }
@@ -290,8 +293,7 @@ pub fn load_vessel_raos_with_text(
                     (Some(_), None) if cfg.drift.is_some() => {
                         return Err(at(
                             "drift",
-                            "`drift` goes with `excitation`; `stem` finds the .9/.8 itself"
-                                .into(),
+                            "`drift` goes with `excitation`; `stem` finds the .9/.8 itself".into(),
                         ))
                     }
                     (Some(s), None) => {
@@ -311,7 +313,9 @@ pub fn load_vessel_raos_with_text(
                         let drift = [with("9"), with("8")].into_iter().find(|p| p.is_file());
                         (exc, drift, "stem")
                     }
-                    (None, Some(e)) => (resolve(e), cfg.drift.as_deref().map(resolve), "excitation"),
+                    (None, Some(e)) => {
+                        (resolve(e), cfg.drift.as_deref().map(resolve), "excitation")
+                    }
                 };
             let force = read_wamit_excitation(&exc, &scaling).map_err(from_key(key))?;
             let drift_key = if key == "stem" { "stem" } else { "drift" };
@@ -387,8 +391,7 @@ pub fn load_vessel_raos_with_text(
                     format!("{step}: expected a divisor of 360 deg, at most 45 deg"),
                 ));
             }
-            froude_krylov_raos(&boxes, &freqs, n as usize, rho, g)
-                .map_err(|m| at("pontoons", m))
+            froude_krylov_raos(&boxes, &freqs, n as usize, rho, g).map_err(|m| at("pontoons", m))
         }
     }
 }

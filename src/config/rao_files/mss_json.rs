@@ -146,7 +146,9 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
                 .map_err(|m| err("driftfrc", m))?;
             // MSS keeps surge, sway, yaw in the first three rows (veres2vessel pads six
             // rows with zeros): more non-zero rows would be ambiguous.
-            if let Some(r) = (3..d.amp.len()).find(|r| d.amp[*r].iter().flatten().any(|v| *v != 0.0)) {
+            if let Some(r) =
+                (3..d.amp.len()).find(|r| d.amp[*r].iter().flatten().any(|v| *v != 0.0))
+            {
                 return Err(err(
                     "driftfrc",
                     format!(

@@ -131,16 +131,17 @@ fn read_rows(
             let hint = if cols.len() < ncols && n + 1 == text.lines().count() {
                 " (the last line is cut short: truncated file?)".to_string()
             } else {
-                format!("; a row of {} columns looks like {}", cols.len(), guess_kind(cols.len()))
+                format!(
+                    "; a row of {} columns looks like {}",
+                    cols.len(),
+                    guess_kind(cols.len())
+                )
             };
             return Err(ConfigError::new(
                 &file,
                 Some(line),
                 "",
-                format!(
-                    "{} columns, expected {ncols}: {expected}{hint}",
-                    cols.len()
-                ),
+                format!("{} columns, expected {ncols}: {expected}{hint}", cols.len()),
             ));
         }
         rows.push(Row { line, cols });
@@ -184,7 +185,7 @@ fn assemble<T: TableValue>(
     let mut head_idx: HashMap<u64, usize> = HashMap::new();
     let mut modes = [false; DOF];
     for &(line, per, beta, mode, _) in rows {
-        if !(per > 0.0) {
+        if per.is_nan() || per <= 0.0 {
             return Err(ConfigError::new(
                 file,
                 Some(line),
@@ -288,9 +289,8 @@ fn to_fossen<T: TableValue>(
     if half {
         // Fossen beta measures the other way round: the WAMIT value at beta is the
         // Fossen value at -beta; its mirror image is the Fossen value at +beta.
-        let sign: [f64; DOF] = std::array::from_fn(|d| {
-            WAMIT_TO_FOSSEN_SIGN[d] * MIRROR_Y_SIGN[d] * scale[d]
-        });
+        let sign: [f64; DOF] =
+            std::array::from_fn(|d| WAMIT_TO_FOSSEN_SIGN[d] * MIRROR_Y_SIGN[d] * scale[d]);
         let values = grid
             .values
             .iter()
@@ -303,7 +303,9 @@ fn to_fossen<T: TableValue>(
         // Fossen beta = -WAMIT beta: reverse the order (0 stays first).
         let mut order: Vec<usize> = (0..nh).collect();
         let fossen = |b: f64| if b == 0.0 { 0.0 } else { 360.0 - b };
-        order.sort_by(|a, b| fossen(grid.headings_deg[*a]).total_cmp(&fossen(grid.headings_deg[*b])));
+        order.sort_by(|a, b| {
+            fossen(grid.headings_deg[*a]).total_cmp(&fossen(grid.headings_deg[*b]))
+        });
         let nf = grid.freqs.len();
         let mut values = Vec::with_capacity(nf * nh);
         for i in 0..nf {
@@ -320,7 +322,12 @@ fn to_fossen<T: TableValue>(
     }
 }
 
-fn mode_of(file: &str, line: usize, v: f64, allow_negative: bool) -> Result<Option<usize>, ConfigError> {
+fn mode_of(
+    file: &str,
+    line: usize,
+    v: f64,
+    allow_negative: bool,
+) -> Result<Option<usize>, ConfigError> {
     let i = v.round() as i64;
     if (v - i as f64).abs() > 1e-9 || i == 0 || i.abs() > 6 || (i < 0 && !allow_negative) {
         return Err(ConfigError::new(
@@ -380,8 +387,7 @@ pub fn read_wamit_excitation(
 /// the drift.
 pub fn read_wamit_drift(path: &Path, scaling: &WamitScaling) -> Result<RaoTable<f64>, ConfigError> {
     scaling.check(&path.display().to_string())?;
-    const EXPECTED: &str =
-        "8 columns PER BETA1 BETA2 I Mod Pha Re Im (a .8/.9 mean-drift file)";
+    const EXPECTED: &str = "8 columns PER BETA1 BETA2 I Mod Pha Re Im (a .8/.9 mean-drift file)";
     let names = ["PER", "BETA1", "BETA2", "I", "Mod", "Pha", "Re", "Im"];
     let (file, rows) = read_rows(path, 8, &names, EXPECTED)?;
     let last_line = rows.last().map(|r| r.line).unwrap_or(0);

@@ -180,7 +180,7 @@ impl<T: TableValue> RaoTable<T> {
     pub fn frequency_weight(&self, omega_rad_s: f64) -> FrequencyWeight {
         let f = &self.freqs_rad_s;
         let n = f.len();
-        if n == 1 || !(omega_rad_s > f[0]) {
+        if n == 1 || omega_rad_s.is_nan() || omega_rad_s <= f[0] {
             return FrequencyWeight::default();
         }
         if omega_rad_s >= f[n - 1] {
@@ -201,11 +201,28 @@ impl<T: TableValue> RaoTable<T> {
     pub fn heading_weight(&self, beta_rad: f64) -> (usize, usize, f64) {
         let h = &self.headings_rad;
         let n = h.len();
-        let b = beta_rad.rem_euclid(TAU);
-        let j = match self.uniform_step_rad {
-            Some(step) => ((b / step) as usize).min(n - 1),
-            None => h.partition_point(|x| *x <= b).saturating_sub(1),
+        // Wrap into [0, 2 pi) without fmod: subtract the nearest whole number of turns
+        // (adding 1.5 * 2^52 rounds to an integer), then fold [-pi, 0) up.
+        const ROUND: f64 = 6_755_399_441_055_744.0;
+        let mut b = if beta_rad.abs() < 1e12 {
+            beta_rad - TAU * ((beta_rad * (1.0 / TAU) + ROUND) - ROUND)
+        } else {
+            beta_rad.rem_euclid(TAU)
         };
+        if b < 0.0 {
+            b += TAU;
+        }
+        if b >= TAU {
+            b = 0.0;
+        }
+        if let Some(step) = self.uniform_step_rad {
+            // Headings 0, h, 2h, ...: the cell and the weight without a search.
+            let x = b * (1.0 / step);
+            let j = (x as usize).min(n - 1);
+            let j1 = if j + 1 < n { j + 1 } else { 0 };
+            return (j, j1, (x - j as f64).min(1.0));
+        }
+        let j = h.partition_point(|x| *x <= b).saturating_sub(1);
         if b < h[0] {
             // Before the first heading: the cell wraps from the last one.
             let span = h[0] + TAU - h[n - 1];

@@ -23,7 +23,7 @@
 
 use std::sync::Arc;
 
-use super::rao::{Complex, FrequencyWeight, VesselRaos, DOF};
+use super::rao::{VesselRaos, DOF};
 use super::waves::WaveComponent;
 use crate::model::Vector6;
 
@@ -35,42 +35,75 @@ pub struct WaveLoads {
     pub drift: Vector6,
 }
 
+/// One component's loads per unit amplitude at one tabulated heading, already
+/// interpolated in frequency.
+/// Real and imaginary parts apart, so the per-DOF loops vectorise.
+#[derive(Clone, Copy, Debug, Default)]
+struct HeadingPoint {
+    force_re: [f64; DOF],
+    force_im: [f64; DOF],
+    drift: [f64; DOF],
+}
+
 /// What depends on one component only (fixed for a sea state).
 #[derive(Clone, Copy, Debug, Default)]
 struct Prepared {
-    force_freq: FrequencyWeight,
-    drift_freq: FrequencyWeight,
     /// k cos chi and k sin chi, rad/m: the spatial phase is kn * N + ke * E.
     kn: f64,
     ke: f64,
 }
 
 /// A vessel's RAOs prepared for one sea (one set of components).
+///
+/// `new` interpolates the tables in frequency once per component, on the force table's
+/// headings (a drift table on other headings is resampled there), so that `evaluate`
+/// only interpolates between two headings per component.
 #[derive(Clone, Debug)]
 pub struct WaveLoadModel {
     raos: Arc<VesselRaos>,
     prepared: Vec<Prepared>,
+    /// `rows[k * n_headings + j]`: component k at heading j.
+    rows: Vec<HeadingPoint>,
+    has_drift: bool,
+    /// Scratch for A_k e^{i theta_k} (allocated once, in `new`).
+    phasors: Vec<(f64, f64)>,
 }
 
 impl WaveLoadModel {
     pub fn new(raos: Arc<VesselRaos>, components: &[WaveComponent]) -> Self {
+        let heads = &raos.force.headings_rad;
+        let mut rows = Vec::with_capacity(components.len() * heads.len());
         let prepared = components
             .iter()
             .map(|c| {
+                let fw = raos.force.frequency_weight(c.omega_rad_s);
+                for &b in heads {
+                    let x = raos.force.interpolate_at(fw, b);
+                    rows.push(HeadingPoint {
+                        force_re: x.map(|v| v.re),
+                        force_im: x.map(|v| v.im),
+                        drift: raos
+                            .drift
+                            .as_ref()
+                            .map(|d| d.interpolate(c.omega_rad_s, b))
+                            .unwrap_or_default(),
+                    });
+                }
                 let (s, co) = c.direction_to_rad.sin_cos();
                 Prepared {
-                    force_freq: raos.force.frequency_weight(c.omega_rad_s),
-                    drift_freq: raos
-                        .drift
-                        .as_ref()
-                        .map(|d| d.frequency_weight(c.omega_rad_s))
-                        .unwrap_or_default(),
                     kn: c.wavenumber_rad_m * co,
                     ke: c.wavenumber_rad_m * s,
                 }
             })
             .collect();
-        Self { raos, prepared }
+        let has_drift = raos.drift.is_some();
+        Self {
+            raos,
+            prepared,
+            rows,
+            has_drift,
+            phasors: vec![(0.0, 0.0); components.len()],
+        }
     }
 
     /// The tables this model uses.
@@ -82,6 +115,8 @@ impl WaveLoadModel {
     /// `components` must be the ones given to `new` (same order). `nu` is not needed:
     /// the motion enters through the position in `eta` (see the module docs).
     /// Allocation-free.
+    // Several per-DOF arrays advance in lockstep: indexing reads clearer than zips.
+    #[allow(clippy::needless_range_loop)]
     pub fn evaluate(
         &mut self,
         components: &[WaveComponent],
@@ -91,37 +126,112 @@ impl WaveLoadModel {
     ) -> WaveLoads {
         debug_assert_eq!(components.len(), self.prepared.len());
         let (north, east, psi) = (eta[0], eta[1], eta[5]);
-        let force = &self.raos.force;
+        let table = &self.raos.force;
+        let nh = table.headings_rad.len();
         let mut tau1 = [0.0; DOF];
-        let mut p = [Complex::new(0.0, 0.0); DOF];
-        let mut q = Complex::new(0.0, 0.0);
-        for (c, pr) in components.iter().zip(&self.prepared) {
-            let theta =
-                c.omega_rad_s * time_s - (pr.kn * north + pr.ke * east) + c.phase_rad;
-            let (s, co) = theta.sin_cos();
-            let (ar, ai) = (c.amplitude_m * co, c.amplitude_m * s);
-            let beta = c.direction_to_rad - psi;
-            let x = force.interpolate_at(pr.force_freq, beta);
+        let (mut p_re, mut p_im) = ([0.0; DOF], [0.0; DOF]);
+        let (mut q_re, mut q_im) = (0.0, 0.0);
+        // Phases first, in a loop the compiler can vectorise.
+        for ((c, pr), ph) in components.iter().zip(&self.prepared).zip(&mut self.phasors) {
+            let theta = c.omega_rad_s * time_s - (pr.kn * north + pr.ke * east) + c.phase_rad;
+            let (s, co) = sin_cos(theta);
+            *ph = (c.amplitude_m * co, c.amplitude_m * s);
+        }
+        for (k, (c, &(ar, ai))) in components.iter().zip(&self.phasors).enumerate() {
+            let (j0, j1, v) = table.heading_weight(c.direction_to_rad - psi);
+            let (a, b) = (&self.rows[k * nh + j0], &self.rows[k * nh + j1]);
+            // The heading weights go on the phasor A e^{i theta}: Re{X a} with
+            // X = (1 - v) X_a + v X_b.
+            let (ua_r, ua_i, vb_r, vb_i) = ((1.0 - v) * ar, (1.0 - v) * ai, v * ar, v * ai);
             for d in 0..DOF {
-                tau1[d] += x[d].re * ar - x[d].im * ai;
+                tau1[d] += a.force_re[d] * ua_r - a.force_im[d] * ua_i + b.force_re[d] * vb_r
+                    - b.force_im[d] * vb_i;
             }
-            if let Some(drift) = &self.raos.drift {
-                let t = drift.interpolate_at(pr.drift_freq, beta);
+            if self.has_drift {
                 for d in 0..DOF {
-                    p[d].re += t[d] * ar;
-                    p[d].im += t[d] * ai;
+                    p_re[d] += a.drift[d] * ua_r + b.drift[d] * vb_r;
+                    p_im[d] += a.drift[d] * ua_i + b.drift[d] * vb_i;
                 }
-                q.re += ar;
-                q.im += ai;
+                q_re += ar;
+                q_im += ai;
             }
         }
         let mut drift = Vector6::zeros();
         for d in 0..DOF {
-            drift[d] = p[d].re * q.re + p[d].im * q.im;
+            drift[d] = p_re[d] * q_re + p_im[d] * q_im;
         }
         WaveLoads {
             first_order: Vector6::from_column_slice(&tau1),
             drift,
         }
+    }
+}
+
+/// sin and cos of `x` together, branch-free so that the phase loop vectorises (the phase
+/// of every component is needed at every step). x = n pi/2 + r, |r| <= pi/4, with pi/2
+/// split into a 33-bit head (exact times n < 2^20, i.e. |x| < 1.6e6; beyond, the error
+/// grows like |x| 1e-22, far below the rounding of omega t itself) and a tail; then the
+/// Taylor series of sin r and cos r to r^15 and r^16 (truncation below 5e-17).
+#[inline(always)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // pi/2 to 33 bits
+    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52: adding it rounds to an integer
+    const S: [f64; 7] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5_040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+    ];
+    const C: [f64; 8] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+    ];
+    let n = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = (x - n * PIO2_HI) - n * PIO2_LO;
+    let z = r * r;
+    let ps = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * (S[5] + z * S[6])))));
+    let sr = r + r * z * ps;
+    let pc = C[0]
+        + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * (C[5] + z * (C[6] + z * C[7]))))));
+    let cr = 1.0 + z * pc;
+    // Quadrant q = n mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
+    let q = (n as i64) & 3;
+    let odd = (q & 1) as f64;
+    let (s0, c0) = (sr + odd * (cr - sr), cr + odd * (sr - cr));
+    let sign_s = 1.0 - (q & 2) as f64;
+    let sign_c = 1.0 - ((q + 1) & 2) as f64;
+    (sign_s * s0, sign_c * c0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn fast_sin_cos_agrees_with_libm() {
+        let mut worst: f64 = 0.0;
+        let mut x = -2.0e6;
+        while x < 2.0e6 {
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+            x += 12.345_678_9;
+        }
+        for i in 0..100_000 {
+            let x = -20.0 + i as f64 * 4e-4;
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+        }
+        assert!(worst < 1e-15, "worst {worst:e}");
+        assert!(sin_cos(f64::NAN).0.is_nan());
     }
 }

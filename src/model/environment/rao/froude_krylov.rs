@@ -145,7 +145,9 @@ pub fn froude_krylov_raos(
             ("draft_m", p.draft_m),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("pontoon {i}: {name} = {v} must be a positive number"));
+                return Err(format!(
+                    "pontoon {i}: {name} = {v} must be a positive number"
+                ));
             }
         }
         if !(p.x_m.is_finite() && p.y_m.is_finite()) {

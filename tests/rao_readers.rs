@@ -482,3 +482,62 @@ fn mirrored_drift_is_the_mirror_image() {
         assert!(f[0] < 0.0, "{beta_deg} deg: surge drift {}", f[0]);
     }
 }
+
+/// WAMIT 7 variants: a title line (NUMHDR = 1), frequency instead of period in the first
+/// column (IPEROUT = 2), and ULEN != 1 (forces scale with L^2, moments L^3; drift L, L^2).
+#[test]
+fn header_frequency_column_and_length_scale() {
+    let tmp = scratch("variants");
+    let s = scaling(1025.0, 9.81);
+    let base = read_wamit_excitation(&raos_dir().join("mss_fpso/fpso.3"), &s).unwrap();
+    let text = fpso("fpso.3");
+    // Title line.
+    let p = write(
+        &tmp,
+        "hdr.3",
+        &format!("WAMIT Numeric Output -- Filename  fpso.3   27-Mar-2025 18:00:03\n{text}"),
+    );
+    assert_eq!(read_wamit_excitation(&p, &s).unwrap(), base);
+    // omega in the first column.
+    let omega_text: String = text
+        .lines()
+        .map(|l| {
+            let mut f: Vec<String> = l.split_whitespace().map(String::from).collect();
+            f[0] = format!("{:.15e}", 2.0 * PI / f[0].parse::<f64>().unwrap());
+            f.join(" ") + "\n"
+        })
+        .collect();
+    let p = write(&tmp, "omega.3", &omega_text);
+    let s_omega = WamitScaling {
+        first_column: FirstColumn::OmegaRadS,
+        ..s
+    };
+    let t = read_wamit_excitation(&p, &s_omega).unwrap();
+    for (a, b) in t.freqs_rad_s.iter().zip(&base.freqs_rad_s) {
+        assert!((a - b).abs() < 1e-12 * b);
+    }
+    assert_eq!(t.values, base.values);
+    // Length scale.
+    let s2 = WamitScaling { ulen_m: 2.0, ..s };
+    let t = read_wamit_excitation(&raos_dir().join("mss_fpso/fpso.3"), &s2).unwrap();
+    for (x2, x1) in t.values.iter().zip(&base.values) {
+        for d in 0..6 {
+            let f = if d < 3 { 4.0 } else { 8.0 };
+            assert!((x2[d] - x1[d] * f).norm() <= 1e-12 * x2[d].norm().max(1e-9));
+        }
+    }
+    let d1 = read_wamit_drift(&raos_dir().join("mss_fpso/fpso.9"), &s).unwrap();
+    let d2 = read_wamit_drift(&raos_dir().join("mss_fpso/fpso.9"), &s2).unwrap();
+    for (x2, x1) in d2.values.iter().zip(&d1.values) {
+        for d in 0..6 {
+            let f = if d < 3 { 2.0 } else { 4.0 };
+            assert!((x2[d] - x1[d] * f).abs() <= 1e-12 * x2[d].abs().max(1e-9));
+        }
+    }
+    // A period of zero (the omega = infinity row of a .1) is refused.
+    let bad = text.replacen("0.105000E+01", "0.000000E+00", 1);
+    let p = write(&tmp, "zero.3", &bad);
+    let e = read_wamit_excitation(&p, &s).map(|_| ()).unwrap_err();
+    println!("refused: {e}");
+    assert!(e.line == Some(1) && e.key_path == "PER", "{e}");
+}

@@ -265,8 +265,14 @@ fn wrong_format_files_are_refused_with_line_and_reason() {
         e.line == Some(1) && e.message.contains("MSS vessel JSON"),
         "{e}"
     );
-    // A JSON with the right syntax but a missing table: the key path is named.
+    // A truncated JSON.
+    let json = std::fs::read_to_string(repo_config().join("raos/supply_mss_vessel.json")).unwrap();
     let tmp = scratch("json");
+    let p = write(&tmp, "cut.json", &json[..json.len() / 2]);
+    let e = read_mss_json(&p).map(|_| ()).unwrap_err();
+    println!("refused: {e}");
+    assert!(e.line.is_some() && e.message.contains("EOF"), "{e}");
+    // A JSON with the right syntax but a missing table: the key path is named.
     let p = write(
         &tmp,
         "bad.json",

@@ -175,12 +175,17 @@ impl<T: TableValue> RaoTable<T> {
         Self::new(freqs_rad_s, full_h, full_v)
     }
 
+    /// No frequencies or no headings (e.g. `VesselRaos::default()`): no loads.
+    pub fn is_empty(&self) -> bool {
+        self.freqs_rad_s.is_empty() || self.headings_rad.is_empty()
+    }
+
     /// Where `omega_rad_s` falls in the frequency axis. Outside the table the value of the
     /// nearest tabulated frequency is held (no extrapolation).
     pub fn frequency_weight(&self, omega_rad_s: f64) -> FrequencyWeight {
         let f = &self.freqs_rad_s;
         let n = f.len();
-        if n == 1 || omega_rad_s.is_nan() || omega_rad_s <= f[0] {
+        if n <= 1 || omega_rad_s.is_nan() || omega_rad_s <= f[0] {
             return FrequencyWeight::default();
         }
         if omega_rad_s >= f[n - 1] {

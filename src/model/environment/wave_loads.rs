@@ -71,7 +71,12 @@ pub struct WaveLoadModel {
 
 impl WaveLoadModel {
     pub fn new(raos: Arc<VesselRaos>, components: &[WaveComponent]) -> Self {
-        let heads = &raos.force.headings_rad;
+        // Empty tables (`VesselRaos::default()`) give no loads.
+        let heads: &[f64] = if raos.force.is_empty() {
+            &[]
+        } else {
+            &raos.force.headings_rad
+        };
         let mut rows = Vec::with_capacity(components.len() * heads.len());
         let prepared = components
             .iter()
@@ -96,7 +101,7 @@ impl WaveLoadModel {
                 }
             })
             .collect();
-        let has_drift = raos.drift.is_some();
+        let has_drift = raos.drift.as_ref().is_some_and(|d| !d.is_empty());
         Self {
             raos,
             prepared,
@@ -125,6 +130,9 @@ impl WaveLoadModel {
         _nu: &Vector6,
     ) -> WaveLoads {
         debug_assert_eq!(components.len(), self.prepared.len());
+        if self.rows.is_empty() {
+            return WaveLoads::default();
+        }
         let (north, east, psi) = (eta[0], eta[1], eta[5]);
         let table = &self.raos.force;
         let nh = table.headings_rad.len();
@@ -233,5 +241,20 @@ mod tests {
         }
         assert!(worst < 1e-15, "worst {worst:e}");
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn empty_tables_give_no_loads() {
+        use super::*;
+        let c = WaveComponent {
+            omega_rad_s: 0.8,
+            amplitude_m: 1.0,
+            direction_to_rad: 1.0,
+            wavenumber_rad_m: 0.065,
+            phase_rad: 0.0,
+        };
+        let mut m = WaveLoadModel::new(Arc::new(VesselRaos::default()), &[c]);
+        let l = m.evaluate(&[c], 3.0, &Vector6::zeros(), &Vector6::zeros());
+        assert_eq!(l, WaveLoads::default());
     }
 }

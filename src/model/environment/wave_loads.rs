@@ -51,7 +51,12 @@ struct Prepared {
     /// k cos chi and k sin chi, rad/m: the spatial phase is kn * N + ke * E.
     kn: f64,
     ke: f64,
+    /// Index into the sea's distinct directions.
+    direction: usize,
 }
+
+/// Heading cell of one direction at the current psi: (j0, j1, weight of j1).
+type HeadingCell = (usize, usize, f64);
 
 /// A vessel's RAOs prepared for one sea (one set of components).
 ///
@@ -67,6 +72,10 @@ pub struct WaveLoadModel {
     has_drift: bool,
     /// Scratch for A_k e^{i theta_k} (allocated once, in `new`).
     phasors: Vec<(f64, f64)>,
+    /// The distinct directions of the sea (rad, toward) and their heading cells: a sea
+    /// of N frequencies x M directions needs M heading look-ups per step, not N M.
+    directions: Vec<f64>,
+    cells: Vec<HeadingCell>,
 }
 
 impl WaveLoadModel {
@@ -78,6 +87,7 @@ impl WaveLoadModel {
             &raos.force.headings_rad
         };
         let mut rows = Vec::with_capacity(components.len() * heads.len());
+        let mut directions: Vec<f64> = Vec::new();
         let prepared = components
             .iter()
             .map(|c| {
@@ -95,9 +105,17 @@ impl WaveLoadModel {
                     });
                 }
                 let (s, co) = c.direction_to_rad.sin_cos();
+                let direction = match directions.iter().position(|d| *d == c.direction_to_rad) {
+                    Some(i) => i,
+                    None => {
+                        directions.push(c.direction_to_rad);
+                        directions.len() - 1
+                    }
+                };
                 Prepared {
                     kn: c.wavenumber_rad_m * co,
                     ke: c.wavenumber_rad_m * s,
+                    direction,
                 }
             })
             .collect();
@@ -108,6 +126,8 @@ impl WaveLoadModel {
             rows,
             has_drift,
             phasors: vec![(0.0, 0.0); components.len()],
+            cells: vec![(0, 0, 0.0); directions.len()],
+            directions,
         }
     }
 
@@ -145,8 +165,11 @@ impl WaveLoadModel {
             let (s, co) = sin_cos(theta);
             *ph = (c.amplitude_m * co, c.amplitude_m * s);
         }
-        for (k, (c, &(ar, ai))) in components.iter().zip(&self.phasors).enumerate() {
-            let (j0, j1, v) = table.heading_weight(c.direction_to_rad - psi);
+        for (cell, chi) in self.cells.iter_mut().zip(&self.directions) {
+            *cell = table.heading_weight(chi - psi);
+        }
+        for (k, (pr, &(ar, ai))) in self.prepared.iter().zip(&self.phasors).enumerate() {
+            let (j0, j1, v) = self.cells[pr.direction];
             let (a, b) = (&self.rows[k * nh + j0], &self.rows[k * nh + j1]);
             // The heading weights go on the phasor A e^{i theta}: Re{X a} with
             // X = (1 - v) X_a + v X_b.

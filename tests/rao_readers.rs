@@ -547,3 +547,35 @@ fn header_frequency_column_and_length_scale() {
     println!("refused: {e}");
     assert!(e.line == Some(1) && e.key_path == "PER", "{e}");
 }
+
+/// With a stem, the run's .cfg decides the first column: IPERIO=1 (all MSS runs) is the
+/// period; a nondimensional-wavenumber column is refused at its line.
+#[test]
+fn wamit_cfg_decides_the_first_column() {
+    let tmp = scratch("cfg");
+    for ext in ["3", "9"] {
+        std::fs::copy(
+            raos_dir().join(format!("mss_fpso/fpso.{ext}")),
+            tmp.join(format!("run.{ext}")),
+        )
+        .unwrap();
+    }
+    let yaml =
+        "waves:\n  format: wamit\n  stem: run\n  ulen_m: 1\n  rho_kg_m3: 1025\n  g_mps2: 9.81\n";
+    write(&tmp, "run.cfg", "ILOWHI=1\nIPERIO=1\n");
+    let r = load(yaml, &tmp).unwrap();
+    assert!((r.force.freqs_rad_s[0] - 2.0 * PI / 163.88).abs() < 1e-9);
+    write(&tmp, "run.cfg", "ILOWHI=1\nIPERIN=1\nIPEROUT=3\n");
+    let e = load(yaml, &tmp).map(|_| ()).unwrap_err();
+    println!("refused: {e}");
+    assert!(e.line == Some(3) && e.key_path == "IPEROUT", "{e}");
+    // The vessel file may not contradict the .cfg.
+    write(&tmp, "run.cfg", "IPERIO=1\n");
+    let yaml2 = format!("{yaml}  first_column: omega_rad_s\n");
+    let e = load(&yaml2, &tmp).map(|_| ()).unwrap_err();
+    println!("refused: {e}");
+    assert!(
+        e.key_path == "waves.first_column" && e.line == Some(7),
+        "{e}"
+    );
+}

@@ -270,11 +270,31 @@ pub fn load_vessel_raos_with_text(
             read_mss_json(&resolve(f)).map_err(from_key("file"))
         }
         WaveDataFormat::Wamit => {
+            // With a stem, the run's .cfg (if there) says what the first column holds.
+            let from_cfg = match &cfg.stem {
+                Some(s) => wamit_cfg_first_column(&resolve(&format!("{s}.cfg")))?,
+                None => None,
+            };
+            let first_column = match (cfg.first_column, from_cfg) {
+                (Some(a), Some((b, ref file))) if a != b => {
+                    return Err(at(
+                        "first_column",
+                        format!(
+                            "{} contradicts {file}, which says {}",
+                            a.as_str(),
+                            b.as_str()
+                        ),
+                    ))
+                }
+                (Some(a), _) => a,
+                (None, Some((b, _))) => b,
+                (None, None) => FirstColumn::PeriodS,
+            };
             let scaling = WamitScaling {
                 ulen_m: positive("ulen_m", cfg.ulen_m)?,
                 rho_kg_m3: positive("rho_kg_m3", cfg.rho_kg_m3)?,
                 g_mps2: positive("g_mps2", cfg.g_mps2)?,
-                first_column: cfg.first_column.unwrap_or_default(),
+                first_column,
             };
             let (exc, drift, key): (PathBuf, Option<PathBuf>, &'static str) =
                 match (&cfg.stem, &cfg.excitation) {
@@ -393,5 +413,53 @@ pub fn load_vessel_raos_with_text(
             }
             froude_krylov_raos(&boxes, &freqs, n as usize, rho, g).map_err(|m| at("pontoons", m))
         }
+    }
+}
+
+/// What a WAMIT run's `.cfg` says the first column of its numeric files holds: IPEROUT
+/// (WAMIT 7) or IPERIO (WAMIT 6); 1 = period (the default when neither is set), 2 = radian
+/// frequency; 3 and 4 (nondimensional wavenumbers) are refused. `None` if there is no
+/// `.cfg`.
+fn wamit_cfg_first_column(path: &Path) -> Result<Option<(FirstColumn, String)>, ConfigError> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(None);
+    };
+    let file = path.display().to_string();
+    let mut found: Option<(usize, &str, i64)> = None;
+    for (n, l) in text.lines().enumerate() {
+        let Some((k, v)) = l.split_once('=') else {
+            continue;
+        };
+        let k = k.trim().to_ascii_uppercase();
+        if k != "IPEROUT" && k != "IPERIO" {
+            continue;
+        }
+        let v = v.split_whitespace().next().unwrap_or("");
+        let Ok(x) = v.parse::<i64>() else {
+            return Err(ConfigError::new(
+                &file,
+                Some(n + 1),
+                &k,
+                format!("`{v}` is not an integer"),
+            ));
+        };
+        // IPEROUT (what the outputs hold) wins over the older IPERIO.
+        if found.is_none_or(|f| f.1 != "IPEROUT") {
+            found = Some((n + 1, if k == "IPEROUT" { "IPEROUT" } else { "IPERIO" }, x));
+        }
+    }
+    match found {
+        None => Ok(Some((FirstColumn::PeriodS, file))),
+        Some((_, _, 1)) => Ok(Some((FirstColumn::PeriodS, file))),
+        Some((_, _, 2)) => Ok(Some((FirstColumn::OmegaRadS, file))),
+        Some((line, key, x)) => Err(ConfigError::new(
+            &file,
+            Some(line),
+            key,
+            format!(
+                "{key}={x}: the first column holds a nondimensional wavenumber; only \
+                 1 (period, s) and 2 (radian frequency) are read"
+            ),
+        )),
     }
 }

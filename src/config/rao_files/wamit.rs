@@ -26,6 +26,16 @@ pub enum FirstColumn {
     OmegaRadS,
 }
 
+impl FirstColumn {
+    /// The name used in vessel files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FirstColumn::PeriodS => "period_s",
+            FirstColumn::OmegaRadS => "omega_rad_s",
+        }
+    }
+}
+
 /// How to make a WAMIT file dimensional.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WamitScaling {

@@ -3,6 +3,7 @@
 mod rao_support;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
@@ -15,9 +16,16 @@ use vessel_sim::model::Vector6;
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only this thread's allocations count: the test harness allocates on its own threads.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -44,6 +52,7 @@ fn evaluate_does_not_allocate() {
         })
         .collect();
     let mut model = WaveLoadModel::new(raos, &comps);
+    COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut sum = 0.0;
     for i in 0..1000 {
@@ -53,6 +62,11 @@ fn evaluate_does_not_allocate() {
         sum += l.first_order[2] + l.drift[0];
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
+    // The counter does see this thread's allocations.
+    let probe = std::hint::black_box(Box::new(sum));
+    let after_probe = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
+    assert!(after_probe > after && *probe == sum);
     assert!(sum.is_finite());
     assert_eq!(after - before, 0, "evaluate allocated");
 }

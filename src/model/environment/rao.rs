@@ -17,6 +17,10 @@
 //!   (a head sea pushes a ship astern: surge F2 < 0 at beta = pi).
 //! - Tables cover the whole circle of headings (a table given on 0..180 deg is mirrored
 //!   at load time for a port/starboard-symmetric hull, see `RaoTable::mirrored_half_circle`).
+//! - Interpolation is linear in omega and in beta (periodic) on the real and imaginary
+//!   parts, never on amplitude and phase (phases wrap). Outside the tabulated frequencies
+//!   the value at the nearest end is held (no extrapolation).
+//! - Build tables with `RaoTable::new` (it validates and indexes the headings).
 
 pub mod froude_krylov;
 

@@ -16,8 +16,8 @@ use vessel_sim::model::environment::waves::WaveComponent;
 use vessel_sim::model::rng::Rng;
 use vessel_sim::model::Vector6;
 
-/// 40 frequencies x 5 directions, random frequencies and phases.
-fn components() -> Vec<WaveComponent> {
+/// 40 frequencies x 5 directions (or 200 random directions), random frequencies and phases.
+fn components(random_directions: bool) -> Vec<WaveComponent> {
     let mut rng = Rng::new(1);
     let mut out = Vec::with_capacity(200);
     for i in 0..40 {
@@ -26,7 +26,11 @@ fn components() -> Vec<WaveComponent> {
             out.push(WaveComponent {
                 omega_rad_s: omega,
                 amplitude_m: 0.1,
-                direction_to_rad: PI + 0.4 * (m as f64 - 2.0),
+                direction_to_rad: if random_directions {
+                    rng.uniform_in(0.0, 2.0 * PI)
+                } else {
+                    PI + 0.4 * (m as f64 - 2.0)
+                },
                 wavenumber_rad_m: omega * omega / 9.81,
                 phase_rad: rng.uniform_in(0.0, 2.0 * PI),
             });
@@ -35,8 +39,8 @@ fn components() -> Vec<WaveComponent> {
     out
 }
 
-fn bench_table(c: &mut Criterion, name: &str, raos: Arc<VesselRaos>) {
-    let comps = components();
+fn bench_table(c: &mut Criterion, name: &str, raos: Arc<VesselRaos>, random_directions: bool) {
+    let comps = components(random_directions);
     let mut model = WaveLoadModel::new(raos, &comps);
     let mut group = c.benchmark_group("wave_loads");
     group.throughput(Throughput::Elements(1));
@@ -54,11 +58,14 @@ fn bench_table(c: &mut Criterion, name: &str, raos: Arc<VesselRaos>) {
 
 fn wave_loads(c: &mut Criterion) {
     let supply = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/raos/supply_mss_vessel.json");
+    let supply = Arc::new(read_mss_json(&supply).unwrap());
     bench_table(
         c,
         "supply_200_components_first_order_and_drift",
-        Arc::new(read_mss_json(&supply).unwrap()),
+        supply.clone(),
+        false,
     );
+    bench_table(c, "supply_200_components_200_directions", supply, true);
     let p = |y| BoxPontoon {
         length_m: 2.0,
         beam_m: 0.1875,
@@ -68,7 +75,12 @@ fn wave_loads(c: &mut Criterion) {
     };
     let freqs: Vec<f64> = (0..100).map(|i| 0.1 + 0.1 * i as f64).collect();
     let otter = froude_krylov_raos(&[p(-0.395), p(0.395)], &freqs, 72, 1025.0, 9.81).unwrap();
-    bench_table(c, "otter_fk_200_components_first_order", Arc::new(otter));
+    bench_table(
+        c,
+        "otter_fk_200_components_first_order",
+        Arc::new(otter),
+        false,
+    );
 }
 
 criterion_group!(benches, wave_loads);

@@ -31,7 +31,7 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
     let dir = std::env::temp_dir().join(format!("vessel_sim_batch_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("run.csv");
-    let scenario = repo().join("config/scenarios/default.yaml");
+    let scenario = repo().join("config/scenarios/otter_turn_calm.yaml");
     batch::main(&args(&format!(
         "batch {} --duration 30 --out {} --every 10",
         scenario.display(),
@@ -92,7 +92,7 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
 #[test]
 fn embedded_default_scenario_runs_from_anywhere() {
     let s = Scenario::embedded_default().unwrap();
-    assert_eq!(s.vessel_name(), "otter");
+    assert_eq!(s.vessel_name(), "otter_consistent");
     assert_eq!(s.thruster_names(), vec!["port", "starboard"]);
     let mut buf = Vec::new();
     let steps = batch::run(&s, 1.0, 1, &mut buf).unwrap();

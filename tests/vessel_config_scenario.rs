@@ -121,8 +121,11 @@ fn errors_name_line_and_key_path() {
 fn embedded_default_scenario_and_catalogue() {
     let s = Scenario::embedded_default().unwrap();
     assert_eq!(s.origin, "<embedded default scenario>");
-    assert_eq!(s.vessel_name(), "otter");
-    assert!(!s.timeline.is_empty());
+    assert_eq!(s.vessel_name(), "otter_consistent");
+    // The default is a sea for a controller to work in: wind, waves and current, no timeline.
+    let env = &s.environment;
+    assert!(env.wind.is_some() && env.waves.is_some() && env.current.is_some());
+    assert!(s.timeline.is_empty());
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/scenarios");
     let mut n = 0;
     for entry in std::fs::read_dir(dir).unwrap() {

@@ -1,27 +1,36 @@
-# The default scenario: Fossen's Otter USV (PVS parameters) under way, both propellers at
-# 100 rad/s, a turn to port at 20 s and back at 60 s.
-# Environment: a moderate sea with wind and current belongs here (`environment:` with its
-# `wind`, `waves` and `current` sections, config::environment::EnvironmentConfig); the
-# environment schema is filled in by the environment engineers and merged by the lead.
+# The default scenario (embedded in the binary): the Otter USV at rest in a moderate sea,
+# with wind and current, waiting for a controller's commands on the node's topics.
+#
+# Vessel: `otter_consistent`, Fossen's PVS Otter with its payload inside the hydrostatic
+# balance (see config/vessels/otter_consistent.yaml: PVS's `otter` counts the payload's
+# weight twice and creeps ahead at 0.12 m/s with its propellers stopped).
 simulation:
-  rate_hz: 100
-  substeps: 1
-  integrator: rk4
-  mode: realtime
+  rate_hz: 100          # physics and loop rate, Hz
+  mode: realtime        # realtime | faster_than_realtime | as_fast_as_possible | paused | lockstep
   real_time_factor: 1.0
-  seed: 1
+  seed: 1               # one seed reproduces every random source (waves, gusts, current)
 
-vessel: otter
+vessel: otter_consistent
 
 initial:
   eta: {north_m: 0.0, east_m: 0.0, down_m: 0.0, roll_deg: 0.0, pitch_deg: 0.0, yaw_deg: 0.0}
   nu: {u_mps: 0.0, v_mps: 0.0, w_mps: 0.0, p_deg_s: 0.0, q_deg_s: 0.0, r_deg_s: 0.0}
 
-commands:
-  thruster_speed: {port: 100.0, starboard: 100.0}   # rad/s
-
-timeline:
-  - at_s: 20.0
-    thruster_speed: {port: 60.0, starboard: 100.0}  # turn to port
-  - at_s: 60.0
-    thruster_speed: {port: 100.0, starboard: 100.0}
+environment:
+  wind:
+    speed_mps: 6.0              # moderate breeze at 10 m
+    direction_from_deg: 45.0    # from the north-east
+    gusts: {spectrum: norsok}
+  waves:
+    spectrum: jonswap
+    hs_m: 1.25                  # lower bound of a moderate sea (Douglas 3, WMO sea state 4)
+    tp_s: 5.5
+    gamma: 3.3
+    direction_from_deg: 30.0
+    n_frequencies: 100
+    spreading: {s: 2.0, n_directions: 5}
+  current:
+    speed_mps: 0.3
+    direction_to_deg: 90.0      # flowing east
+    gauss_markov:
+      speed: {mu_per_s: 0.001, sigma_mps_per_sqrt_s: 0.002, min_mps: 0.0, max_mps: 0.6}

@@ -89,3 +89,28 @@ thrusters:
     time_constant_s: 0.1
     speed_min: -101.73666550381692
     speed_max: 103.93086427398005
+
+# Wave excitation. No hydrodynamic code was run for the Otter; its pontoons are short
+# against the waves it meets (a 2 m hull, wavelengths of 10 m and more), so the
+# Froude-Krylov force of the undisturbed incident wave is the leading first-order load:
+# two boxes with each pontoon's waterplane (beam Cw B_pont = 0.75 x 0.25 = 0.1875 m) and
+# displacement (draft Cb/Cw T = 0.4/0.75 x 0.195 = 0.104 m), centred at the LCF. Diffraction
+# and radiation are neglected, so there is no mean drift.
+waves:
+  format: froude_krylov_pontoons
+  rho_kg_m3: 1025.0
+  g_mps2: 9.81
+  pontoons:
+    - { length_m: 2.0, beam_m: 0.1875, draft_m: 0.104, x_m: -0.2, y_m: -0.395 }
+    - { length_m: 2.0, beam_m: 0.1875, draft_m: 0.104, x_m: -0.2, y_m: 0.395 }
+
+# Wind loads. ESTIMATE: PVS and MSS have no wind model for the Otter. Projected areas above
+# the waterline from the hull (2.0 x 1.08 m, ~0.2 m freeboard) and its payload and
+# electronics box; Blendermann's (1994) speed-boat coefficients.
+wind:
+  frontal_area_m2: 0.35
+  lateral_area_m2: 0.65
+  length_overall_m: 2.0
+  lateral_centroid_height_m: 0.25
+  lateral_centroid_x_m: 0.0
+  coefficients: { model: blendermann, vessel_class: speed_boat }

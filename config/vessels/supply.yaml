@@ -73,3 +73,19 @@ thrusters:
   - {name: stern_tunnel_2, position_m: [-30.0, 0.0, 3.0], direction: [0, 1, 0], thrust: {k_ahead: 291.8050088899328, k_astern: 291.8050088899328}, time_constant_s: 1.0, speed_min: -26.17993877991494, speed_max: 26.17993877991494}
   - {name: main_port, position_m: [-38.0, -8.0, 4.0], direction: [1, 0, 0], thrust: {k_ahead: 2845.098836676845, k_astern: 2845.098836676845}, time_constant_s: 1.0, speed_min: -16.755160819145562, speed_max: 16.755160819145562}
   - {name: main_starboard, position_m: [-38.0, 8.0, 4.0], direction: [1, 0, 0], thrust: {k_ahead: 2845.098836676845, k_astern: 2845.098836676845}, time_constant_s: 1.0, speed_min: -16.755160819145562, speed_max: 16.755160819145562}
+
+# First-order force RAOs and mean drift from ShipX/VERES, as MSS converted them (Fossen
+# axes, SI): config/raos/supply_mss_vessel.json (see config/raos/SOURCE.md).
+waves:
+  format: mss_json
+  file: ../raos/supply_mss_vessel.json
+
+# Wind loads: Blendermann (1994), offshore supply vessel class. The areas and centroids are
+# those of MSS's example for this class (illustrative, not measured on this hull).
+wind:
+  frontal_area_m2: 350.0
+  lateral_area_m2: 1100.0
+  length_overall_m: 82.8
+  lateral_centroid_height_m: 7.0
+  lateral_centroid_x_m: 2.5
+  coefficients: { model: blendermann, vessel_class: offshore_supply_vessel }

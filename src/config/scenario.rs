@@ -38,7 +38,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
-use super::environment::{build_environment, EnvironmentConfig};
+use super::environment::{build_environment_with_current_load, EnvironmentConfig};
 use super::error::{parse_value, parse_yaml};
 use super::rao_files::load_vessel_raos;
 use super::ros::RosConfig;
@@ -527,9 +527,10 @@ impl Scenario {
     /// An environment for this vessel from `cfg` (the scenario's own section, a ROS
     /// parameter change, or a timeline event's), without re-reading any file.
     pub fn build_environment(&self, cfg: &EnvironmentConfig) -> Result<Environment, ConfigError> {
-        build_environment(
+        build_environment_with_current_load(
             cfg,
             self.vessel.config.wind.as_ref(),
+            self.vessel.config.current_load.as_ref(),
             self.raos.clone(),
             self.simulation.seed,
             &self.origin,

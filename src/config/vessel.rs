@@ -36,6 +36,7 @@
 //!     speed_max: 103.9              # rad/s
 //! wind: {...}                      # optional, config::environment::VesselWindConfig
 //! waves: {...}                     # optional, config::rao_files::VesselWaveConfig (RAO files)
+//! current_load: {...}              # optional, config::environment::VesselCurrentLoadConfig
 //! ```
 //! Checked on loading: positive mass, symmetric positive definite inertia, symmetric
 //! M_A (to 1e-6 of its largest entry), M = M_RB + M_A positive definite, a dissipative
@@ -47,7 +48,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::environment::VesselWindConfig;
+use super::environment::{VesselCurrentLoadConfig, VesselWindConfig};
 use super::error::{join_path, parse_value, parse_yaml};
 use super::rao_files::VesselWaveConfig;
 use super::ConfigError;
@@ -114,6 +115,10 @@ pub struct VesselConfig {
     pub wind: Option<VesselWindConfig>,
     #[serde(default)]
     pub waves: Option<VesselWaveConfig>,
+    /// Zero-speed current coefficients (39)-(41) for DP-type models: the current then acts
+    /// as this load instead of through the relative velocity nu_r.
+    #[serde(default)]
+    pub current_load: Option<VesselCurrentLoadConfig>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]

@@ -27,7 +27,7 @@ use super::kinematics::{
 };
 use super::thrusters::Thruster;
 use super::vessel::{current_in_body, AttitudeRepresentation, Restoring, Vessel};
-use super::{Matrix3, Vector6};
+use super::{Matrix3, Vector3, Vector6};
 
 /// The full simulated state at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -331,9 +331,16 @@ impl Simulator {
                 .unwrap_or(st.angle_rad);
         }
 
-        let tau_env = sample.tau_wind + sample.tau_waves + sample.tau_drift;
+        // A vessel with zero-speed current coefficients (39)-(41) takes the current as the
+        // load `tau_current` instead of through nu_r (counting it twice otherwise).
+        let relative_current = self.environment.current_via_relative_velocity();
+        let tau_env = sample.tau_wind + sample.tau_waves + sample.tau_drift + sample.tau_current;
         let tau_held = tau_env + commands.tau_body;
-        let current_ned = sample.current_ned_mps;
+        let current_ned = if relative_current {
+            sample.current_ned_mps
+        } else {
+            Vector3::zeros()
+        };
 
         let s = &self.state;
         let mut x = X::zeros();
@@ -360,7 +367,11 @@ impl Simulator {
             wind: sample.tau_wind,
             waves: sample.tau_waves,
             drift: sample.tau_drift,
-            current: vessel.hydrodynamic_load(&(s.nu - nu_c0)) - vessel.hydrodynamic_load(&s.nu),
+            current: if relative_current {
+                vessel.hydrodynamic_load(&(s.nu - nu_c0)) - vessel.hydrodynamic_load(&s.nu)
+            } else {
+                sample.tau_current
+            },
             thrust: tau_thrusters0 + commands.tau_body,
             environment: Vector6::zeros(),
         };

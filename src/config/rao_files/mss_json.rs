@@ -97,7 +97,7 @@ fn table<T: crate::model::environment::rao::TableValue>(
 /// Read an MSS vessel JSON (forceRAO, driftfrc, main.rho/g, headings_rad).
 pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::config::embedded::read_to_string(path)
         .map_err(|e| ConfigError::new(&file, None, "", format!("cannot read: {e}")))?;
     let de = &mut serde_json::Deserializer::from_str(&text);
     let v: MssVessel = serde_path_to_error::deserialize(de).map_err(|e| {

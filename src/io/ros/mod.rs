@@ -1,1 +1,12 @@
 //! OWNER: ROS node (issue 4).
+//! The ROS 2 node over ros2-client/RustDDS: messages, frames, names and QoS, the command
+//! inbox, services and parameters, and the fixed-rate loop with its modes.
+
+pub mod args;
+pub mod commands;
+pub mod diagnostics;
+pub mod frames;
+pub mod host;
+pub mod messages;
+pub mod node;
+pub mod topics;

@@ -1,0 +1,37 @@
+//! The seam between the ROS loop and the simulation it drives: the loop needs to step,
+//! read the state and loads, reset, and change environment fields by dotted name.
+//! `sim_host::ScenarioHost` implements it over the library's `Simulator`.
+
+use ros2_client::ParameterValue;
+
+use crate::model::simulator::{Commands, SimError, State, StepOutput};
+use crate::model::Vector3;
+
+/// What the node needs to know about one thruster (vessel file order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThrusterInfo {
+    /// Name from the vessel file; topics `thrusters/<name>/cmd` (and `/angle`).
+    pub name: String,
+    /// Azimuth thrusters take an angle command too.
+    pub azimuth: bool,
+    /// Position in BODY (FRD), m.
+    pub position_frd_m: Vector3,
+    /// Thrust direction in BODY (FRD) at zero azimuth, unit.
+    pub direction_frd: Vector3,
+}
+
+pub trait SimHost: Send {
+    /// Fixed step, s.
+    fn step_s(&self) -> f64;
+    /// Advance one step with `commands` held over it (timeline events included).
+    fn step(&mut self, commands: &Commands) -> Result<(), SimError>;
+    fn state(&self) -> &State;
+    fn output(&self) -> &StepOutput;
+    /// Back to the initial state (the clock keeps running).
+    fn reset(&mut self) -> Result<(), String>;
+    fn thrusters(&self) -> Vec<ThrusterInfo>;
+    /// The settable parameters (dotted names) with their current values.
+    fn parameters(&self) -> Vec<(String, ParameterValue)>;
+    /// Set one parameter, validated like the scenario file; `Err` says why not.
+    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String>;
+}

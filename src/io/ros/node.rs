@@ -1,0 +1,1010 @@
+//! The ROS 2 node: DDS participant, endpoints, service and parameter servers on a tokio
+//! runtime, and the fixed-rate simulation loop on its own OS thread (precise sleeps; a
+//! tokio timer has 1 ms granularity, more than the jitter budget).
+//!
+//! ros2-client's `Spinner` is not run: it always subscribes to /clock typed
+//! builtin_interfaces/Time, which would give /clock two types beside our
+//! rosgraph_msgs/Clock (ros2-client-notes pitfall 6) and break `ros2 bag record` and
+//! use_sim_time peers. What it would serve, the parameter services, is served here in
+//! the configured service mapping (so Cyclone users get parameters too).
+
+use std::net::Ipv4Addr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use futures::{pin_mut, StreamExt};
+use log::{error, info, warn};
+use ros2_client::dds::rustdds::DomainParticipantBuilder;
+use ros2_client::parameters::raw;
+use ros2_client::{
+    rcl_interfaces as rcl, Context, Name, Node, NodeName, NodeOptions,
+    ParameterValue, Publisher, QosProfile, ServiceMapping, ServiceTypeName,
+};
+use serde::Serialize;
+
+use super::args::RosArgs;
+use super::commands::{parse_label_stamp, Shared};
+use super::diagnostics::{Jitter, Report};
+use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
+use super::host::{SimHost, ThrusterInfo};
+use super::messages::*;
+use super::topics::{ros_default, tf_static, Names};
+use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
+use crate::model::Vector3 as V3;
+
+/// How the loop paces ticks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// Ticks at wall-clock rate times the factor (1 = real time).
+    Paced { factor: f64 },
+    AsFastAsPossible,
+    /// Starts paused; `~/step` advances, `~/pause false` resumes in real time.
+    Paused,
+    /// Publish tick k, wait (up to `timeout`) for a command stamped >= tick k, integrate.
+    Lockstep { timeout: Duration },
+}
+
+impl Mode {
+    fn name(&self) -> &'static str {
+        match self {
+            Mode::Paced { factor } if *factor == 1.0 => "realtime",
+            Mode::Paced { .. } => "faster_than_realtime",
+            Mode::AsFastAsPossible => "as_fast_as_possible",
+            Mode::Paused => "paused",
+            Mode::Lockstep { .. } => "lockstep",
+        }
+    }
+}
+
+/// Everything the node needs besides the simulation itself.
+#[derive(Clone, Debug)]
+pub struct NodeSettings {
+    pub ros: RosConfig,
+    pub args: RosArgs,
+    pub mode: Mode,
+    pub rate_hz: f64,
+    pub duration_s: Option<f64>,
+}
+
+/// The resolved network and naming decisions, printed by `check`.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub domain_id: u16,
+    pub localhost_only: bool,
+    pub names: Names,
+    pub frames: FrameIds,
+    pub mapping: ServiceMapping,
+    pub publish_every: u64,
+}
+
+#[derive(Clone, Debug)]
+pub struct FrameIds {
+    pub world: String,
+    pub body: String,
+    /// The other convention's frames, published on /tf_static.
+    pub world_companion: String,
+    pub body_companion: String,
+    pub prefix: String,
+}
+
+fn env(name: &str) -> Option<String> {
+    std::env::var(name).ok().filter(|v| !v.trim().is_empty())
+}
+
+impl Plan {
+    pub fn new(s: &NodeSettings) -> Result<Self, String> {
+        let domain_id = match env("ROS_DOMAIN_ID") {
+            Some(v) => v
+                .trim()
+                .parse::<u16>()
+                .ok()
+                .filter(|d| *d <= 232)
+                .ok_or_else(|| format!("ROS_DOMAIN_ID='{v}': expected 0..=232"))?,
+            None => s.ros.domain_id.unwrap_or(0),
+        };
+        // ROS_AUTOMATIC_DISCOVERY_RANGE (Iron+) wins over ROS_LOCALHOST_ONLY (Humble).
+        let localhost_only = match env("ROS_AUTOMATIC_DISCOVERY_RANGE").map(|v| v.to_uppercase()) {
+            Some(v) if v == "LOCALHOST" || v == "OFF" => true,
+            Some(v) if v == "SUBNET" || v == "SYSTEM_DEFAULT" => false,
+            Some(v) => {
+                return Err(format!(
+                    "ROS_AUTOMATIC_DISCOVERY_RANGE='{v}': expected SUBNET, LOCALHOST, OFF or SYSTEM_DEFAULT"
+                ))
+            }
+            None => match env("ROS_LOCALHOST_ONLY").as_deref() {
+                Some("1") => true,
+                Some("0") => false,
+                Some(v) => return Err(format!("ROS_LOCALHOST_ONLY='{v}': expected 0 or 1")),
+                None => s.ros.discovery_range == DiscoveryRange::Localhost,
+            },
+        };
+        let ns = s.args.namespace.clone().unwrap_or_else(|| s.ros.namespace.clone());
+        let node = s.args.node_name.clone().unwrap_or_else(|| s.ros.node_name.clone());
+        let names = Names::new(&ns, &node, &s.args.remaps);
+        let prefix = s.ros.frame_prefix.clone().unwrap_or_else(|| {
+            let t = names.namespace.trim_start_matches('/');
+            if t.is_empty() {
+                String::new()
+            } else {
+                format!("{t}/")
+            }
+        });
+        let (w, b) = (&s.ros.world_frame, format!("{prefix}{}", s.ros.body_frame));
+        let frames = match s.ros.frames {
+            FrameConvention::EnuFlu => FrameIds {
+                world: w.clone(),
+                body: b.clone(),
+                world_companion: format!("{w}_ned"),
+                body_companion: format!("{b}_frd"),
+                prefix,
+            },
+            FrameConvention::NedFrd => FrameIds {
+                world: format!("{w}_ned"),
+                body: format!("{b}_frd"),
+                world_companion: w.clone(),
+                body_companion: b.clone(),
+                prefix,
+            },
+        };
+        let mapping = match s.ros.service_mapping {
+            ServiceMappingChoice::Fastdds => ServiceMapping::Enhanced,
+            ServiceMappingChoice::Cyclonedds => ServiceMapping::Cyclone,
+            ServiceMappingChoice::Auto => match env("RMW_IMPLEMENTATION") {
+                Some(r) if r.contains("cyclonedds") => ServiceMapping::Cyclone,
+                _ => ServiceMapping::Enhanced,
+            },
+        };
+        let ratio = s.rate_hz / s.ros.publish_rate_hz;
+        let publish_every = ratio.round() as u64;
+        if publish_every < 1 || (ratio - ratio.round()).abs() > 1e-9 {
+            return Err(format!(
+                "ros.publish_rate_hz = {} must divide simulation.rate_hz = {} (a whole number of ticks per publication)",
+                s.ros.publish_rate_hz, s.rate_hz
+            ));
+        }
+        Ok(Self {
+            domain_id,
+            localhost_only,
+            names,
+            frames,
+            mapping,
+            publish_every,
+        })
+    }
+
+    pub fn describe(&self) -> String {
+        format!(
+            "node {} on DDS domain {} ({}), frames {} -> {}, services framed for {}, state published every {} tick(s)",
+            self.names.fully_qualified(),
+            self.domain_id,
+            if self.localhost_only { "discovery on localhost only" } else { "discovery on the subnet" },
+            self.frames.world,
+            self.frames.body,
+            match self.mapping {
+                ServiceMapping::Cyclone => "Cyclone DDS (rmw_cyclonedds_cpp)",
+                _ => "Fast DDS (rmw_fastrtps_cpp)",
+            },
+            self.publish_every
+        )
+    }
+}
+
+/// Requests from the service/parameter tasks to the loop.
+enum Control {
+    Reset(tokio::sync::oneshot::Sender<Result<(), String>>),
+    Pause(bool, tokio::sync::oneshot::Sender<String>),
+    Step(tokio::sync::oneshot::Sender<Result<String, String>>),
+    SetParams(Vec<(String, ParameterValue)>, tokio::sync::oneshot::Sender<Vec<Result<(), String>>>),
+}
+
+type ParamTable = Arc<Mutex<Vec<(String, ParameterValue)>>>;
+
+fn topic_name(s: &str) -> Result<Name, String> {
+    Name::parse(s).map_err(|e| format!("bad topic name {s}: {e:?}"))
+}
+
+struct Pubs {
+    clock: Publisher<Clock>,
+    odom: Publisher<Odometry>,
+    pose: Publisher<PoseStamped>,
+    twist: Publisher<TwistStamped>,
+    accel: Publisher<AccelStamped>,
+    wrenches: Vec<(&'static str, Publisher<WrenchStamped>)>,
+    wind: Publisher<Vector3Stamped>,
+    current: Publisher<Vector3Stamped>,
+    elevation: Publisher<PointStamped>,
+    tf: Option<Publisher<TFMessage>>,
+    diagnostics: Publisher<DiagnosticArray>,
+}
+
+fn publisher<M: RosMsg + Serialize>(node: &mut Node, names: &Names, name: &str, qos: &QosProfile) -> Result<Publisher<M>, String> {
+    let t = node
+        .create_topic(&topic_name(&names.resolve(name))?, M::type_name(), qos)
+        .map_err(|e| format!("topic {name}: {e:?}"))?;
+    node.create_publisher(&t, None).map_err(|e| format!("publisher {name}: {e:?}"))
+}
+
+fn publish<M: Serialize>(p: &Publisher<M>, m: M, fails: &mut u64) {
+    if p.publish(m).is_err() {
+        *fails += 1;
+    }
+}
+
+/// Run the node until SIGINT/SIGTERM, the scenario's duration, or a fault.
+pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String> {
+    let plan = Plan::new(&settings)?;
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| format!("tokio runtime: {e}"))?;
+    let _guard = runtime.enter();
+
+    let mut builder = DomainParticipantBuilder::new(plan.domain_id);
+    if plan.localhost_only {
+        builder = builder.with_only_networks([Ipv4Addr::LOCALHOST]);
+    }
+    let dp = builder.build().map_err(|e| format!("DDS participant on domain {}: {e:?}", plan.domain_id))?;
+    let ctx = Context::from_domain_participant(dp).map_err(|e| format!("ROS context: {e:?}"))?;
+    let node_name = NodeName::new(&plan.names.namespace, &plan.names.node_name).map_err(|e| format!("node name: {e:?}"))?;
+    let mut node = ctx
+        .new_node(node_name, NodeOptions::new().enable_rosout(true).start_parameter_services(false))
+        .map_err(|e| format!("node: {e:?}"))?;
+    info!("{}", plan.describe());
+
+    let lossless = !matches!(settings.mode, Mode::Paced { .. });
+    let qos = ros_default(if lossless { Some(Duration::from_millis(200)) } else { None });
+    let sub_qos = ros_default(None);
+    let names = plan.names.clone();
+    let thrusters = host.thrusters();
+    let frames = Frames::new(settings.ros.frames);
+
+    let pubs = Pubs {
+        clock: publisher(&mut node, &names, "/clock", &qos)?,
+        odom: publisher(&mut node, &names, "odom", &qos)?,
+        pose: publisher(&mut node, &names, "pose", &qos)?,
+        twist: publisher(&mut node, &names, "twist", &qos)?,
+        accel: publisher(&mut node, &names, "accel", &qos)?,
+        wrenches: {
+            let mut v = Vec::new();
+            for w in ["wind", "waves", "drift", "current", "thrust", "environment"] {
+                v.push((w, publisher(&mut node, &names, &format!("wrench/{w}"), &qos)?));
+            }
+            v
+        },
+        wind: publisher(&mut node, &names, "environment/wind", &qos)?,
+        current: publisher(&mut node, &names, "environment/current", &qos)?,
+        elevation: publisher(&mut node, &names, "environment/wave_elevation", &qos)?,
+        tf: if settings.ros.publish_tf { Some(publisher(&mut node, &names, "/tf", &qos)?) } else { None },
+        diagnostics: publisher(&mut node, &names, "/diagnostics", &qos)?,
+    };
+    let tf_static_pub: Option<Publisher<TFMessage>> =
+        if settings.ros.publish_tf { Some(publisher(&mut node, &names, "/tf_static", &tf_static())?) } else { None };
+
+    // --- commands -------------------------------------------------------------------
+    let shared = Shared::new(thrusters.len());
+    let n = thrusters.len();
+    let azimuth_idx: Vec<usize> = thrusters.iter().enumerate().filter(|(_, t)| t.azimuth).map(|(i, _)| i).collect();
+    macro_rules! subscribe {
+        ($ty:ty, $name:expr, |$m:ident| $body:expr) => {{
+            let t = node
+                .create_topic(&topic_name(&names.resolve(&$name))?, <$ty>::type_name(), &sub_qos)
+                .map_err(|e| format!("topic {}: {e:?}", $name))?;
+            let sub = node.create_subscription::<$ty>(&t, None).map_err(|e| format!("subscription {}: {e:?}", $name))?;
+            let shared = shared.clone();
+            runtime.spawn(async move {
+                let stream = sub.async_stream();
+                pin_mut!(stream);
+                while let Some(r) = stream.next().await {
+                    match r {
+                        Ok(($m, _info)) => {
+                            let (valid, stamp, apply): (bool, Option<i64>, Box<dyn FnOnce(&mut crate::model::simulator::Commands) + Send>) = $body;
+                            shared.offer(valid, stamp, apply);
+                        }
+                        // Undecodable samples are dropped commands too.
+                        Err(_) => shared.drop_one(),
+                    }
+                }
+            });
+        }};
+    }
+    subscribe!(Wrench, "cmd_wrench".to_string(), |m| {
+        let tau = frames.tau_in(&m.force, &m.torque);
+        (m.is_finite(), None, Box::new(move |c| c.tau_body = tau))
+    });
+    subscribe!(WrenchStamped, "cmd_wrench_stamped".to_string(), |m| {
+        let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
+        (m.wrench.is_finite(), Some(m.header.stamp.to_nanos()), Box::new(move |c| c.tau_body = tau))
+    });
+    let az_for_array = azimuth_idx.clone();
+    subscribe!(Float64MultiArray, "thrusters/cmd".to_string(), |m| {
+        // n speeds, optionally followed by one angle per azimuth thruster (file order).
+        let ok_len = m.data.len() == n || m.data.len() == n + az_for_array.len();
+        let valid = ok_len && m.data.iter().all(|v| v.is_finite());
+        let stamp = m.layout.dim.first().and_then(|d| parse_label_stamp(&d.label));
+        let data = m.data;
+        let az = az_for_array.clone();
+        (
+            valid,
+            stamp,
+            Box::new(move |c| {
+                c.thruster_speed.copy_from_slice(&data[..n]);
+                for (j, &i) in az.iter().enumerate() {
+                    if let Some(a) = data.get(n + j) {
+                        c.thruster_angle_rad[i] = frames.azimuth_in(*a);
+                    }
+                }
+            }),
+        )
+    });
+    for (i, t) in thrusters.iter().enumerate() {
+        subscribe!(Float64, format!("thrusters/{}/cmd", t.name), |m| {
+            let v = m.data;
+            (v.is_finite(), None, Box::new(move |c| c.thruster_speed[i] = v))
+        });
+        if t.azimuth {
+            subscribe!(Float64, format!("thrusters/{}/angle", t.name), |m| {
+                let v = frames.azimuth_in(m.data);
+                (v.is_finite(), None, Box::new(move |c| c.thruster_angle_rad[i] = v))
+            });
+        }
+    }
+
+    // --- services and parameters ------------------------------------------------------
+    let (ctl_tx, ctl_rx) = mpsc::channel::<Control>();
+    let params: ParamTable = Arc::new(Mutex::new(Vec::new()));
+    let srv_qos = ros_default(Some(Duration::from_millis(100)));
+    macro_rules! server {
+        ($req:ty, $resp:ty, $name:expr, $ty:expr) => {
+            node.create_server::<$req, $resp>(
+                plan.mapping,
+                &topic_name(&names.resolve($name))?,
+                &$ty,
+                srv_qos.clone(),
+                srv_qos.clone(),
+            )
+            .map_err(|e| format!("service {}: {e:?}", $name))?
+        };
+    }
+    {
+        let s = server!(TriggerRequest, TriggerResponse, "~/reset", trigger_type());
+        let (tx, sh) = (ctl_tx.clone(), shared.clone());
+        runtime.spawn(async move {
+            loop {
+                let Ok((id, _req)) = s.async_receive_request().await else { continue };
+                let (otx, orx) = tokio::sync::oneshot::channel();
+                let _ = tx.send(Control::Reset(otx));
+                sh.notify_control();
+                let r = orx.await.unwrap_or_else(|_| Err("simulation stopped".into()));
+                let resp = TriggerResponse {
+                    success: r.is_ok(),
+                    message: r.err().unwrap_or_else(|| "reset to the initial state".into()),
+                };
+                let _ = s.async_send_response(id, resp).await;
+            }
+        });
+        let s = server!(SetBoolRequest, SetBoolResponse, "~/pause", set_bool_type());
+        let (tx, sh) = (ctl_tx.clone(), shared.clone());
+        runtime.spawn(async move {
+            loop {
+                let Ok((id, req)) = s.async_receive_request().await else { continue };
+                let (otx, orx) = tokio::sync::oneshot::channel();
+                let _ = tx.send(Control::Pause(req.data, otx));
+                sh.notify_control();
+                let message = orx.await.unwrap_or_else(|_| "simulation stopped".into());
+                let _ = s.async_send_response(id, SetBoolResponse { success: true, message }).await;
+            }
+        });
+        let s = server!(TriggerRequest, TriggerResponse, "~/step", trigger_type());
+        let (tx, sh) = (ctl_tx.clone(), shared.clone());
+        runtime.spawn(async move {
+            loop {
+                let Ok((id, _req)) = s.async_receive_request().await else { continue };
+                let (otx, orx) = tokio::sync::oneshot::channel();
+                let _ = tx.send(Control::Step(otx));
+                sh.notify_control();
+                let r = orx.await.unwrap_or_else(|_| Err("simulation stopped".into()));
+                let (success, message) = match r {
+                    Ok(m) => (true, m),
+                    Err(m) => (false, m),
+                };
+                let _ = s.async_send_response(id, TriggerResponse { success, message }).await;
+            }
+        });
+    }
+    spawn_parameter_services(&mut node, &runtime, &names, plan.mapping, &srv_qos, params.clone(), ctl_tx.clone(), shared.clone(), &ctx)?;
+
+    // --- stop on SIGINT / SIGTERM --------------------------------------------------------
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let sh = shared.clone();
+        runtime.spawn(async move {
+            let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).ok();
+            tokio::select! {
+                _ = tokio::signal::ctrl_c() => {},
+                _ = async { match term.as_mut() { Some(t) => { t.recv().await; }, None => std::future::pending::<()>().await } } => {},
+            }
+            stop.store(true, Ordering::Release);
+            sh.notify_control();
+        });
+    }
+
+    // --- the loop ------------------------------------------------------------------------
+    let fqn = names.fully_qualified();
+    let mut lp = Loop {
+        host,
+        settings: settings.clone(),
+        plan: plan.clone(),
+        frames,
+        thrusters,
+        pubs,
+        tf_static: tf_static_pub,
+        shared,
+        ctl_rx,
+        params,
+        stop,
+        fqn,
+        use_sim_time: false,
+    };
+    let result = std::thread::Builder::new()
+        .name("sim-loop".into())
+        .spawn(move || lp.run())
+        .map_err(|e| format!("loop thread: {e}"))?
+        .join()
+        .map_err(|_| "the simulation loop panicked".to_string())?;
+    drop(node);
+    runtime.shutdown_timeout(Duration::from_millis(200));
+    result
+}
+
+#[allow(clippy::too_many_arguments)]
+fn spawn_parameter_services(
+    node: &mut Node,
+    runtime: &tokio::runtime::Runtime,
+    names: &Names,
+    mapping: ServiceMapping,
+    qos: &QosProfile,
+    table: ParamTable,
+    ctl: mpsc::Sender<Control>,
+    shared: Shared,
+    ctx: &Context,
+) -> Result<(), String> {
+    let ty = |n: &str| ServiceTypeName::new("rcl_interfaces", n);
+    macro_rules! srv {
+        ($req:ty, $resp:ty, $name:literal, $tn:literal) => {
+            node.create_server::<$req, $resp>(mapping, &topic_name(&names.resolve(concat!("~/", $name)))?, &ty($tn), qos.clone(), qos.clone())
+                .map_err(|e| format!("service ~/{}: {e:?}", $name))?
+        };
+    }
+    let events: Publisher<raw::ParameterEvent> = node
+        .create_publisher(&ctx.get_parameter_events_topic(), None)
+        .map_err(|e| format!("/parameter_events: {e:?}"))?;
+    let fqn = names.fully_qualified();
+
+    let s = srv!(rcl::GetParametersRequest, rcl::GetParametersResponse, "get_parameters", "GetParameters");
+    let t = table.clone();
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let values = {
+                let g = t.lock().unwrap();
+                req.names
+                    .iter()
+                    .map(|n| g.iter().find(|(k, _)| k == n).map(|(_, v)| v.clone()).unwrap_or(ParameterValue::NotSet))
+                    .map(raw::ParameterValue::from)
+                    .collect()
+            };
+            let _ = s.async_send_response(id, rcl::GetParametersResponse { values }).await;
+        }
+    });
+    let s = srv!(rcl::GetParameterTypesRequest, rcl::GetParameterTypesResponse, "get_parameter_types", "GetParameterTypes");
+    let t = table.clone();
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let values = {
+                let g = t.lock().unwrap();
+                req.names
+                    .iter()
+                    .map(|n| g.iter().find(|(k, _)| k == n).map(|(_, v)| ParameterValue::to_parameter_type_raw(v)).unwrap_or(0))
+                    .collect()
+            };
+            let _ = s.async_send_response(id, rcl::GetParameterTypesResponse { values }).await;
+        }
+    });
+    let s = srv!(rcl::ListParametersRequest, rcl::ListParametersResponse, "list_parameters", "ListParameters");
+    let t = table.clone();
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let result = {
+                let g = t.lock().unwrap();
+                let names: Vec<String> = g
+                    .iter()
+                    .map(|(k, _)| k.clone())
+                    .filter(|k| req.prefixes.is_empty() || req.prefixes.iter().any(|p| k == p || k.starts_with(&format!("{p}."))))
+                    .collect();
+                let mut prefixes: Vec<String> = names.iter().filter_map(|k| k.rsplit_once('.').map(|(p, _)| p.to_string())).collect();
+                prefixes.dedup();
+                rcl::ListParametersResult { names, prefixes }
+            };
+            let _ = s.async_send_response(id, rcl::ListParametersResponse { result }).await;
+        }
+    });
+    let s = srv!(rcl::DescribeParametersRequest, rcl::DescribeParametersResponse, "describe_parameters", "DescribeParameters");
+    let t = table.clone();
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let values = {
+                let g = t.lock().unwrap();
+                req.names
+                    .iter()
+                    .map(|n| match g.iter().find(|(k, _)| k == n) {
+                        Some((k, v)) => {
+                            let mut d = ros2_client::parameters::ParameterDescriptor::from_value(k, v);
+                            d.description = if k == "use_sim_time" {
+                                "ROS convention; this node is the clock and always stamps from simulation time".into()
+                            } else {
+                                "scenario environment field; validated like the scenario file".into()
+                            };
+                            d.dynamic_typing = v.to_parameter_type() == ros2_client::parameters::ParameterType::Double;
+                            raw::ParameterDescriptor::from(d)
+                        }
+                        None => raw::ParameterDescriptor::from(ros2_client::parameters::ParameterDescriptor::unknown(n)),
+                    })
+                    .collect()
+            };
+            let _ = s.async_send_response(id, rcl::DescribeParametersResponse { values }).await;
+        }
+    });
+    let s = srv!(rcl::SetParametersRequest, rcl::SetParametersResponse, "set_parameters", "SetParameters");
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let list: Vec<(String, ParameterValue)> =
+                req.parameter.iter().cloned().map(|p| (p.name, ParameterValue::from(p.value))).collect();
+            let (otx, orx) = tokio::sync::oneshot::channel();
+            let _ = ctl.send(Control::SetParams(list.clone(), otx));
+            shared.notify_control();
+            let results = orx.await.unwrap_or_else(|_| vec![Err("simulation stopped".into()); list.len()]);
+            let changed: Vec<raw::Parameter> = list
+                .iter()
+                .zip(&results)
+                .filter(|(_, r)| r.is_ok())
+                .map(|((n, v), _)| raw::Parameter { name: n.clone(), value: v.clone().into() })
+                .collect();
+            let results = results
+                .into_iter()
+                .map(|r| raw::SetParametersResult { successful: r.is_ok(), reason: r.err().unwrap_or_default() })
+                .collect();
+            let _ = s.async_send_response(id, rcl::SetParametersResponse { results }).await;
+            if !changed.is_empty() {
+                let _ = events.publish(raw::ParameterEvent {
+                    stamp: ros2_client::builtin_interfaces::Time::now(),
+                    node: fqn.clone(),
+                    new_parameters: vec![],
+                    changed_parameters: changed,
+                    deleted_parameters: vec![],
+                });
+            }
+        }
+    });
+    Ok(())
+}
+
+struct Loop {
+    host: Box<dyn SimHost>,
+    settings: NodeSettings,
+    plan: Plan,
+    frames: Frames,
+    thrusters: Vec<ThrusterInfo>,
+    pubs: Pubs,
+    tf_static: Option<Publisher<TFMessage>>,
+    shared: Shared,
+    ctl_rx: mpsc::Receiver<Control>,
+    params: ParamTable,
+    stop: Arc<AtomicBool>,
+    fqn: String,
+    use_sim_time: bool,
+}
+
+/// Loop counters, reported on /diagnostics and in the exit summary.
+#[derive(Default)]
+struct Stats {
+    ticks: u64,
+    overruns: u64,
+    publish_failures: u64,
+    lockstep_timeouts: u64,
+    watchdog_trips: u64,
+    jitter: Jitter,
+}
+
+impl Loop {
+    fn stamp(&self, epoch_ns: i64, tick: u64, step_ns: i64) -> Time {
+        Time::from_nanos(epoch_ns + tick as i64 * step_ns)
+    }
+
+    fn refresh_params(&self) {
+        let mut v = vec![("use_sim_time".to_string(), ParameterValue::Boolean(self.use_sim_time))];
+        v.extend(self.host.parameters());
+        *self.params.lock().unwrap() = v;
+    }
+
+    fn run(&mut self) -> Result<(), String> {
+        let step_s = self.host.step_s();
+        let step_ns = (step_s * 1e9).round() as i64;
+        let configured = self.settings.mode;
+        // Real time starts the clock at the wall time of start-up (peers without use_sim_time
+        // still agree); the other modes start at 0 so that a run is reproducible.
+        let epoch_ns = if let Mode::Paced { factor } = configured {
+            if factor == 1.0 {
+                std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos() as i64).unwrap_or(0)
+            } else {
+                0
+            }
+        } else {
+            0
+        };
+        for (name, value) in crate::io::ros::args::resolve_params(&self.settings.args.params, &self.fqn, &self.plan.names.node_name)? {
+            if name == "use_sim_time" {
+                self.use_sim_time = matches!(value, ParameterValue::Boolean(true));
+                continue;
+            }
+            self.host
+                .set_parameter(&name, &value)
+                .map_err(|e| format!("--ros-args -p {name}: {e}"))?;
+        }
+        self.refresh_params();
+
+        let mut paused = configured == Mode::Paused;
+        let mut stats = Stats::default();
+        let mut tick: u64 = 0;
+        let mut anchor = (Instant::now(), 0u64); // wall instant of tick `anchor.1`
+        let factor = match configured {
+            Mode::Paced { factor } => factor,
+            _ => 1.0,
+        };
+        let timeout_ns = (self.settings.ros.command_timeout_s * 1e9) as i64;
+        let mut watchdog_tripped = false;
+        let mut fault: Option<String> = None;
+        let started = Instant::now();
+        let mut last_diag = (Instant::now(), 0u64);
+        let duration_ticks = self.settings.duration_s.map(|d| (d / step_s).round() as u64);
+        let mut step_once = false;
+
+        self.publish_static(self.stamp(epoch_ns, 0, step_ns));
+        self.publish_state(self.stamp(epoch_ns, 0, step_ns), &mut stats);
+        let mut last_published_stamp = self.stamp(epoch_ns, 0, step_ns).to_nanos();
+
+        loop {
+            if self.stop.load(Ordering::Acquire) || duration_ticks.is_some_and(|d| tick >= d) {
+                break;
+            }
+            // Service and parameter requests, between ticks.
+            while let Ok(c) = self.ctl_rx.try_recv() {
+                self.handle(c, &mut paused, &mut step_once, &mut anchor, tick, &mut fault);
+            }
+            self.shared.inbox.0.lock().unwrap().control_pending = false;
+
+            if last_diag.0.elapsed() >= Duration::from_secs(1) {
+                self.publish_diagnostics(&mut stats, &mut last_diag, tick, step_s, epoch_ns, step_ns, paused, watchdog_tripped, fault.as_deref());
+            }
+            if (paused || fault.is_some()) && !step_once {
+                // Wait for a request (or the stop signal) without spinning.
+                match self.ctl_rx.recv_timeout(Duration::from_millis(50)) {
+                    Ok(c) => self.handle(c, &mut paused, &mut step_once, &mut anchor, tick, &mut fault),
+                    Err(mpsc::RecvTimeoutError::Timeout) => {}
+                    Err(mpsc::RecvTimeoutError::Disconnected) => break,
+                }
+                continue;
+            }
+
+            if !step_once {
+                match configured {
+                    Mode::Paced { .. } | Mode::Paused => {
+                        // Tick k+1 is due at anchor + (k+1-k0) h / factor: no drift, ever.
+                        let due = anchor.0 + Duration::from_nanos((((tick + 1 - anchor.1) as f64) * step_ns as f64 / factor) as u64);
+                        let now = Instant::now();
+                        if now > due {
+                            // Late: run the tick now (never skipped), and count it.
+                            stats.overruns += 1;
+                        } else {
+                            std::thread::sleep(due - now);
+                        }
+                        let late = Instant::now().saturating_duration_since(due);
+                        stats.jitter.push(late.as_secs_f64() * 1e6);
+                    }
+                    Mode::AsFastAsPossible => {}
+                    Mode::Lockstep { timeout } => {
+                        if !self.shared.wait_answer(last_published_stamp, timeout) {
+                            // A request woke us (serve it first), or the controller did not answer.
+                            if self.shared.inbox.0.lock().unwrap().control_pending || self.stop.load(Ordering::Acquire) {
+                                continue;
+                            }
+                            stats.lockstep_timeouts += 1;
+                            warn!("lockstep: no command stamped >= {} ns within {:?}; going on", last_published_stamp, timeout);
+                        }
+                    }
+                }
+            }
+            step_once = false;
+            self.tick(&mut stats, &mut tick, step_ns, epoch_ns, &mut watchdog_tripped, timeout_ns, &mut fault, &mut last_published_stamp);
+        }
+
+        let wall = started.elapsed().as_secs_f64();
+        let (p50, p99, max) = Jitter::stats(&stats.jitter.run);
+        let sim_s = tick as f64 * step_s;
+        eprintln!(
+            "{{\"summary\":\"vessel-sim\",\"mode\":\"{}\",\"ticks\":{},\"sim_time_s\":{:.6},\"wall_s\":{:.6},\"real_time_factor\":{:.3},\"overruns\":{},\"jitter_us\":{{\"p50\":{:.1},\"p99\":{:.1},\"max\":{:.1}}},\"publish_failures\":{},\"lockstep_timeouts\":{},\"watchdog_trips\":{}}}",
+            configured.name(), tick, sim_s, wall, if wall > 0.0 { sim_s / wall } else { 0.0 },
+            stats.overruns, p50, p99, max, stats.publish_failures, stats.lockstep_timeouts, stats.watchdog_trips
+        );
+        match fault {
+            Some(f) if self.settings.duration_s.is_some() => Err(f),
+            _ => Ok(()),
+        }
+    }
+
+    /// One tick: newest commands (or zeros after the watchdog), one step, publish.
+    #[allow(clippy::too_many_arguments)]
+    fn tick(
+        &mut self,
+        stats: &mut Stats,
+        tick: &mut u64,
+        step_ns: i64,
+        epoch_ns: i64,
+        watchdog_tripped: &mut bool,
+        timeout_ns: i64,
+        fault: &mut Option<String>,
+        last_published_stamp: &mut i64,
+    ) {
+        let now_ns = *tick as i64 * step_ns;
+        let commands = {
+            let g = self.shared.inbox.0.lock().unwrap();
+            let stale = match g.last_rx_ns {
+                Some(t) => now_ns - t > timeout_ns,
+                None => false,
+            };
+            if stale {
+                if !*watchdog_tripped {
+                    warn!("no command for {} s (simulation time): thrust and tau set to zero", self.settings.ros.command_timeout_s);
+                    stats.watchdog_trips += 1;
+                    *watchdog_tripped = true;
+                }
+                let mut c = g.commands.clone();
+                c.tau_body.fill(0.0);
+                c.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
+                c
+            } else {
+                if *watchdog_tripped && g.last_rx_ns.is_some() {
+                    info!("commands resumed");
+                }
+                *watchdog_tripped = false;
+                g.commands.clone()
+            }
+        };
+        if let Err(e) = self.host.step(&commands) {
+            error!("simulation fault, paused: {e}");
+            *fault = Some(e.to_string());
+            return;
+        }
+        *tick += 1;
+        stats.ticks += 1;
+        self.shared.sim_now_ns.store(*tick as i64 * step_ns, Ordering::Release);
+        if *tick % self.plan.publish_every == 0 {
+            let stamp = self.stamp(epoch_ns, *tick, step_ns);
+            self.publish_state(stamp, stats);
+            *last_published_stamp = stamp.to_nanos();
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn handle(
+        &mut self,
+        c: Control,
+        paused: &mut bool,
+        step_once: &mut bool,
+        anchor: &mut (Instant, u64),
+        tick: u64,
+        fault: &mut Option<String>,
+    ) {
+        match c {
+            Control::Reset(reply) => {
+                let r = self.host.reset();
+                if r.is_ok() {
+                    *fault = None;
+                    let mut g = self.shared.inbox.0.lock().unwrap();
+                    g.commands.tau_body.fill(0.0);
+                    g.commands.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
+                    g.last_rx_ns = None;
+                }
+                let _ = reply.send(r);
+            }
+            Control::Pause(p, reply) => {
+                let msg = if p { "paused" } else { "running" };
+                if *paused && !p {
+                    *anchor = (Instant::now(), tick);
+                }
+                *paused = p;
+                let _ = reply.send(msg.to_string());
+            }
+            Control::Step(reply) => {
+                if *paused {
+                    *step_once = true;
+                    let _ = reply.send(Ok(format!("stepped one tick from t = {:.6} s", tick as f64 * self.host.step_s())));
+                } else {
+                    let _ = reply.send(Err("not paused: ~/step advances one tick while paused".into()));
+                }
+            }
+            Control::SetParams(list, reply) => {
+                let results = list
+                    .iter()
+                    .map(|(name, value)| {
+                        if name == "use_sim_time" {
+                            match value {
+                                ParameterValue::Boolean(b) => {
+                                    self.use_sim_time = *b;
+                                    Ok(())
+                                }
+                                _ => Err("use_sim_time must be a bool".into()),
+                            }
+                        } else {
+                            self.host.set_parameter(name, value)
+                        }
+                    })
+                    .collect();
+                self.refresh_params();
+                let _ = reply.send(results);
+            }
+        }
+    }
+
+    fn publish_static(&self, stamp: Time) {
+        let Some(p) = &self.tf_static else { return };
+        let f = &self.plan.frames;
+        let enu = self.frames.convention == FrameConvention::EnuFlu;
+        let header = |frame: &str| Header { stamp, frame_id: frame.to_string() };
+        let mut transforms = vec![
+            TransformStamped {
+                header: header(&f.world),
+                child_frame_id: f.world_companion.clone(),
+                // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
+                transform: Transform { translation: Vector3::default(), rotation: to_msg_q(&q_enu_from_ned()) },
+            },
+            TransformStamped {
+                header: header(&f.body),
+                child_frame_id: f.body_companion.clone(),
+                transform: Transform { translation: Vector3::default(), rotation: to_msg_q(&q_frd_from_flu()) },
+            },
+        ];
+        let _ = enu;
+        for t in &self.thrusters {
+            let suffix = if enu { "" } else { "_frd" };
+            transforms.push(TransformStamped {
+                header: header(&f.body),
+                child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, suffix),
+                transform: Transform {
+                    translation: self.frames.body_vec(&t.position_frd_m),
+                    rotation: self.frames.thruster_rotation(&t.direction_frd),
+                },
+            });
+        }
+        let _ = p.publish(TFMessage { transforms });
+    }
+
+    fn publish_state(&self, stamp: Time, stats: &mut Stats) {
+        let s = self.host.state();
+        let out = self.host.output();
+        let f = &self.plan.frames;
+        let fr = &self.frames;
+        let fails = &mut stats.publish_failures;
+        let world_h = Header { stamp, frame_id: f.world.clone() };
+        let body_h = Header { stamp, frame_id: f.body.clone() };
+        let pos = fr.world_vec(&V3::new(s.eta[0], s.eta[1], s.eta[2]));
+        let pose = Pose { position: Point { x: pos.x, y: pos.y, z: pos.z }, orientation: fr.attitude(&s.attitude_wxyz) };
+        let (lin, ang) = fr.body_pair(&s.nu);
+        let twist = Twist { linear: lin, angular: ang };
+        let (alin, aang) = fr.body_pair(&s.nu_dot);
+
+        publish(&self.pubs.clock, Clock { clock: stamp }, fails);
+        publish(
+            &self.pubs.odom,
+            Odometry {
+                header: world_h.clone(),
+                child_frame_id: f.body.clone(),
+                pose: PoseWithCovariance { pose, covariance: Covariance::default() },
+                twist: TwistWithCovariance { twist, covariance: Covariance::default() },
+            },
+            fails,
+        );
+        publish(&self.pubs.pose, PoseStamped { header: world_h.clone(), pose }, fails);
+        publish(&self.pubs.twist, TwistStamped { header: body_h.clone(), twist }, fails);
+        publish(&self.pubs.accel, AccelStamped { header: body_h.clone(), accel: Accel { linear: alin, angular: aang } }, fails);
+        let l = &out.loads;
+        for (name, p) in &self.pubs.wrenches {
+            let six = match *name {
+                "wind" => &l.wind,
+                "waves" => &l.waves,
+                "drift" => &l.drift,
+                "current" => &l.current,
+                "thrust" => &l.thrust,
+                _ => &l.environment,
+            };
+            let (force, torque) = fr.body_pair(six);
+            publish(p, WrenchStamped { header: body_h.clone(), wrench: Wrench { force, torque } }, fails);
+        }
+        let e = &out.environment;
+        publish(&self.pubs.wind, Vector3Stamped { header: world_h.clone(), vector: fr.world_vec(&e.wind_ned_mps) }, fails);
+        publish(&self.pubs.current, Vector3Stamped { header: world_h.clone(), vector: fr.world_vec(&e.current_ned_mps) }, fails);
+        // The sea surface at the craft: x, y its horizontal position, z the elevation
+        // (up in ENU; NED's z points down, so there it is -elevation).
+        let z = if fr.convention == FrameConvention::EnuFlu { e.wave_elevation_m } else { -e.wave_elevation_m };
+        publish(&self.pubs.elevation, PointStamped { header: world_h, point: Point { x: pos.x, y: pos.y, z } }, fails);
+        if let Some(tf) = &self.pubs.tf {
+            publish(
+                tf,
+                TFMessage {
+                    transforms: vec![TransformStamped {
+                        header: Header { stamp, frame_id: f.world.clone() },
+                        child_frame_id: f.body.clone(),
+                        transform: Transform { translation: pos, rotation: pose.orientation },
+                    }],
+                },
+                fails,
+            );
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn publish_diagnostics(
+        &self,
+        stats: &mut Stats,
+        last: &mut (Instant, u64),
+        tick: u64,
+        step_s: f64,
+        epoch_ns: i64,
+        step_ns: i64,
+        paused: bool,
+        watchdog: bool,
+        fault: Option<&str>,
+    ) {
+        let wall = last.0.elapsed().as_secs_f64();
+        let rtf = (tick - last.1) as f64 * step_s / wall;
+        let (p50, p99, max) = Jitter::stats(&stats.jitter.window);
+        stats.jitter.window.clear();
+        let g = self.shared.inbox.0.lock().unwrap();
+        let age = g.last_rx_ns.map(|t| (tick as f64 * step_s) - t as f64 * 1e-9);
+        let (received, dropped) = (g.received, g.dropped);
+        drop(g);
+        let mode = if paused { "paused" } else { self.settings.mode.name() };
+        let warn = if watchdog {
+            Some(format!("no command for {} s: thrust and tau zeroed", self.settings.ros.command_timeout_s))
+        } else {
+            None
+        };
+        let values = vec![
+            ("mode", mode.to_string()),
+            ("sim_time_s", format!("{:.6}", tick as f64 * step_s)),
+            ("real_time_factor", format!("{rtf:.3}")),
+            ("ticks", stats.ticks.to_string()),
+            ("overruns", stats.overruns.to_string()),
+            ("tick_jitter_p50_us", format!("{p50:.1}")),
+            ("tick_jitter_p99_us", format!("{p99:.1}")),
+            ("tick_jitter_max_us", format!("{max:.1}")),
+            ("commands_received", received.to_string()),
+            ("commands_dropped", dropped.to_string()),
+            ("command_age_s", age.map(|a| format!("{a:.3}")).unwrap_or_else(|| "none".into())),
+            ("watchdog", if watchdog { "tripped".into() } else { "ok".to_string() }),
+            ("watchdog_trips", stats.watchdog_trips.to_string()),
+            ("lockstep_timeouts", stats.lockstep_timeouts.to_string()),
+            ("publish_failures", stats.publish_failures.to_string()),
+        ];
+        let report = Report { node: &self.fqn, stamp: self.stamp(epoch_ns, tick, step_ns), fault, values, warn };
+        let _ = self.pubs.diagnostics.publish(report.to_msg());
+        *last = (Instant::now(), tick);
+    }
+}
+

@@ -3,7 +3,110 @@
 //!
 //! OWNER: ROS node (issue 4) for `run` and `check`; dynamics core for `batch`.
 
+use std::path::PathBuf;
+
+use vessel_sim::io::ros::{args, launch, node};
+
+const USAGE: &str = "\
+usage: vessel-sim [run] [SCENARIO.yaml] [--ros-args ...]   run the ROS 2 node (default scenario if none)
+       vessel-sim check SCENARIO.yaml [--ros-args ...]     validate a scenario and print what would run
+       vessel-sim batch ...                                headless run to CSV
+ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --params-file FILE";
+
 fn main() {
-    eprintln!("vessel-sim: not built yet");
-    std::process::exit(2);
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let code = match argv.first().map(String::as_str) {
+        Some("batch") => {
+            // Dispatches to `vessel_sim::io::batch::main(&argv[1..])` once the dynamics
+            // core's batch runner is merged (it is not on the `core` branch yet).
+            eprintln!("vessel-sim batch: the batch runner is not in this build");
+            2
+        }
+        Some("-h") | Some("--help") | Some("help") => {
+            println!("{USAGE}");
+            0
+        }
+        Some("check") => run_or_check(&argv[1..], true),
+        Some("run") => run_or_check(&argv[1..], false),
+        _ => run_or_check(&argv, false),
+    };
+    std::process::exit(code);
+}
+
+fn run_or_check(argv: &[String], check: bool) -> i32 {
+    if std::env::var_os("RUST_LOG").is_none() {
+        std::env::set_var("RUST_LOG", "info,rustdds=error,ros2_client=warn");
+    }
+    env_logger_init();
+    let (ros_args, rest) = match args::parse(argv) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("vessel-sim: {e}\n{USAGE}");
+            return 2;
+        }
+    };
+    if rest.len() > 1 || rest.first().is_some_and(|a| a.starts_with('-')) {
+        eprintln!("vessel-sim: unexpected arguments {rest:?}\n{USAGE}");
+        return 2;
+    }
+    if check && rest.is_empty() {
+        eprintln!("vessel-sim check: which scenario file?\n{USAGE}");
+        return 2;
+    }
+    let path = rest.first().map(PathBuf::from);
+    let loaded = match launch::load(path.as_deref(), ros_args) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("vessel-sim: {e}");
+            return 2;
+        }
+    };
+    if check {
+        println!("{}", loaded.summary);
+        println!("ok");
+        return 0;
+    }
+    eprintln!("{}", loaded.summary);
+    match node::run(Box::new(loaded.host), loaded.settings) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("vessel-sim: {e}");
+            1
+        }
+    }
+}
+
+/// A minimal stderr logger for the `log` facade (no extra crate): level from RUST_LOG's
+/// first entry, `rustdds` and `ros2_client` quieter unless named.
+fn env_logger_init() {
+    struct L {
+        level: log::LevelFilter,
+    }
+    impl log::Log for L {
+        fn enabled(&self, m: &log::Metadata) -> bool {
+            let t = m.target();
+            if t.starts_with("rustdds") {
+                return m.level() <= log::Level::Error;
+            }
+            if t.starts_with("ros2_client") {
+                return m.level() <= log::Level::Warn;
+            }
+            m.level() <= self.level
+        }
+        fn log(&self, r: &log::Record) {
+            if self.enabled(r.metadata()) {
+                eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
+            }
+        }
+        fn flush(&self) {}
+    }
+    let spec = std::env::var("RUST_LOG").unwrap_or_default();
+    let level = spec
+        .split(',')
+        .find(|s| !s.contains('='))
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(log::LevelFilter::Info);
+    if log::set_boxed_logger(Box::new(L { level })).is_ok() {
+        log::set_max_level(level);
+    }
 }

@@ -8,5 +8,7 @@ pub mod diagnostics;
 pub mod frames;
 pub mod host;
 pub mod messages;
+pub mod launch;
 pub mod node;
+pub mod sim_host;
 pub mod topics;

@@ -116,6 +116,8 @@ class Recorder:
         order = ([clock] if clock else []) + [t for t in self.recorded.values() if t is not clock]
         for t in order:
             for sample in t.reader.take(N=1000):
+                if type(sample).__name__ == "InvalidSample":
+                    continue  # no data: a writer was disposed or went away
                 if t is clock:
                     self._clock_ns = sample.clock.sec * 1_000_000_000 + sample.clock.nanosec
                 stamp = self._clock_ns if (self.use_sim_time and self._clock_ns is not None) else time.time_ns()

@@ -3,11 +3,13 @@
     python3 examples/otter_autopilot/node.py --ros-args -p heading_deg:=45.0 -p speed_mps:=1.5 \
         -p use_sim_time:=true
 
-Subscribes `odom` (nav_msgs/Odometry, ENU/FLU by default), publishes one std_msgs/Float64
-shaft-speed command (rad/s) per propeller on `thrusters/<name>/cmd`. It answers each odometry
-sample with one command, stamped by that sample's time, so it also runs in lockstep.
-Parameters: heading_deg (NED, clockwise from North), speed_mps, thruster_names
-(port first, starboard second), frames (`enu` or `ned`, as the simulator publishes).
+Subscribes `odom` (nav_msgs/Odometry, ENU/FLU by default) and answers each sample with one
+std_msgs/Float64MultiArray on `thrusters/cmd`: the shaft speeds (rad/s) of both propellers in
+the vessel file's order (port, starboard), with the odometry's stamp in `layout.dim[0].label`
+as `stamp=<sec>.<nanosec>`. One message sets both propellers at once (two Float64 topics could
+straddle a tick), and the stamp lets the simulator's lockstep mode know tick k is answered.
+Parameters: heading_deg (NED, clockwise from North), speed_mps, frames (`enu` or `ned`, as
+the simulator publishes).
 """
 
 import math
@@ -20,7 +22,7 @@ import rclpy  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
-from std_msgs.msg import Float64  # noqa: E402
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
 
 import marine_frames  # noqa: E402
 from otter_autopilot.control_law import HeadingSpeedAutopilot  # noqa: E402
@@ -31,13 +33,11 @@ class OtterAutopilotNode(Node):
         super().__init__("otter_autopilot")
         self.declare_parameter("heading_deg", 0.0)
         self.declare_parameter("speed_mps", 1.0)
-        self.declare_parameter("thruster_names", ["left", "right"])
         self.declare_parameter("frames", "enu")
         self.law = HeadingSpeedAutopilot()
         self._apply_setpoint()
         self.add_on_set_parameters_callback(self._on_params)
-        names = self.get_parameter("thruster_names").value
-        self.pubs = [self.create_publisher(Float64, f"thrusters/{n}/cmd", 10) for n in names]
+        self.pub = self.create_publisher(Float64MultiArray, "thrusters/cmd", 10)
         self.to_ned = (
             marine_frames.state_from_ned_frd
             if self.get_parameter("frames").value == "ned"
@@ -64,8 +64,11 @@ class OtterAutopilotNode(Node):
         x = self.to_ned((p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z))
         t_s = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         out = self.law.update(t_s, x.psi_rad, x.r_radps, x.u_mps)
-        for pub, n in zip(self.pubs, out.shaft_speed_radps):
-            pub.publish(Float64(data=float(n)))
+        cmd = Float64MultiArray()
+        stamp = msg.header.stamp
+        cmd.layout.dim = [MultiArrayDimension(label=f"stamp={stamp.sec}.{stamp.nanosec:09d}", size=2, stride=2)]
+        cmd.data = [float(n) for n in out.shaft_speed_radps]
+        self.pub.publish(cmd)
 
 
 def main():

@@ -31,13 +31,13 @@ def wrap_pi(angle_rad: float) -> float:
 
 @dataclass(frozen=True)
 class SupplyModel:
-    """Low-frequency inertia per axis of MSS's supply vessel (ShipX/Veres data):
-    m = 6.362e6 kg, I_z = 2.911e9 kg m^2; added mass at low frequency about 7% in surge,
-    25% in sway and 30% in yaw (the high-frequency limits are 0.46e6, 1.52e6, 0.92e9)."""
+    """Inertia per axis of MSS's supply vessel (ShipX/Veres data): M_RB + A, with A the
+    added mass at the highest computed frequency (as config/vessels/supply.yaml uses):
+    m = 6.362e6 kg and I_z = 2.911e9 kg m^2 plus A11 = 0.455e6, A22 = 1.516e6, A66 = 0.916e9."""
 
-    m11_kg: float = 6.8e6
-    m22_kg: float = 8.0e6
-    m66_kgm2: float = 3.8e9
+    m11_kg: float = 6.8177e6
+    m22_kg: float = 7.8784e6
+    m66_kgm2: float = 3.8265e9
 
 
 @dataclass(frozen=True)

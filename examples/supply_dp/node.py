@@ -4,8 +4,9 @@
         -p heading_deg:=0.0 -p use_sim_time:=true
 
 Subscribes `odom` (nav_msgs/Odometry) and `wrench/wind` (geometry_msgs/WrenchStamped, the
-measured wind load in the body frame), publishes geometry_msgs/Wrench on `cmd_wrench` (body
-frame, FLU by default). One command answers each odometry sample, so it runs in lockstep.
+measured wind load in the body frame), and answers each odometry sample with one
+geometry_msgs/WrenchStamped on `cmd_wrench_stamped` (body frame, FLU by default) carrying the
+odometry's stamp, so the simulator's lockstep mode knows the tick is answered.
 Parameters: north_m, east_m, heading_deg (NED setpoint), wind_feed_forward, frames (`enu`|`ned`).
 """
 
@@ -16,7 +17,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import rclpy  # noqa: E402
-from geometry_msgs.msg import Wrench, WrenchStamped  # noqa: E402
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
@@ -36,8 +37,10 @@ class SupplyDpNode(Node):
         self.law = DpController(tuning=DpTuning(wind_feed_forward=self.get_parameter("wind_feed_forward").value))
         self._apply_setpoint({})
         self.add_on_set_parameters_callback(self._on_params)
-        self.tau_wind = (0.0, 0.0, 0.0)
-        self.pub = self.create_publisher(Wrench, "cmd_wrench", 10)
+        # Odometry and wind of one tick are paired by stamp, so that the answer to tick k
+        # uses tick k's wind whatever order they arrive in (deterministic in lockstep).
+        self.odom_by_stamp, self.wind_by_stamp = {}, {}
+        self.pub = self.create_publisher(WrenchStamped, "cmd_wrench_stamped", 10)
         self.create_subscription(WrenchStamped, "wrench/wind", self._on_wind, 10)
         self.create_subscription(Odometry, "odom", self._on_odom, 10)
 
@@ -49,31 +52,48 @@ class SupplyDpNode(Node):
         self._apply_setpoint({p.name: p.value for p in params})
         return SetParametersResult(successful=True)
 
+    @staticmethod
+    def _key(msg):
+        return (msg.header.stamp.sec, msg.header.stamp.nanosec)
+
     def _on_wind(self, msg):
         f, t = msg.wrench.force, msg.wrench.torque
         if not self.ned:
             (fx, fy, _), (_, _, tz) = marine_frames.frd_to_flu((f.x, f.y, f.z), (t.x, t.y, t.z))
         else:
             fx, fy, tz = f.x, f.y, t.z
-        self.tau_wind = (fx, fy, tz)
+        self.wind_by_stamp[self._key(msg)] = (fx, fy, tz)
+        self._answer(self._key(msg))
 
     def _on_odom(self, msg):
+        self.odom_by_stamp[self._key(msg)] = msg
+        self._answer(self._key(msg))
+
+    def _answer(self, key):
+        if key not in self.odom_by_stamp or key not in self.wind_by_stamp:
+            return
+        msg, tau_wind = self.odom_by_stamp.pop(key), self.wind_by_stamp.pop(key)
+        for table in (self.odom_by_stamp, self.wind_by_stamp):
+            for old in [k for k in table if k < key]:
+                del table[old]
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
         lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
         conv = marine_frames.state_from_ned_frd if self.ned else marine_frames.state_from_enu_flu
         x = conv((p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z))
         t_s = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         out = self.law.update(
-            t_s, (x.north_m, x.east_m, x.psi_rad), (x.u_mps, x.v_mps, x.r_radps), self.tau_wind
+            t_s, (x.north_m, x.east_m, x.psi_rad), (x.u_mps, x.v_mps, x.r_radps), tau_wind
         )
         X, Y, N = out.tau_body
         if self.ned:
             force, torque = (X, Y, 0.0), (0.0, 0.0, N)
         else:
             force, torque = marine_frames.frd_to_flu((X, Y, 0.0), (0.0, 0.0, N))
-        cmd = Wrench()
-        cmd.force.x, cmd.force.y, cmd.force.z = force
-        cmd.torque.x, cmd.torque.y, cmd.torque.z = torque
+        cmd = WrenchStamped()
+        cmd.header.stamp = msg.header.stamp
+        cmd.header.frame_id = msg.child_frame_id
+        cmd.wrench.force.x, cmd.wrench.force.y, cmd.wrench.force.z = force
+        cmd.wrench.torque.x, cmd.wrench.torque.y, cmd.wrench.torque.z = torque
         self.pub.publish(cmd)
 
 

@@ -1,0 +1,28 @@
+# Fossen's offshore supply vessel on dynamic positioning (examples/supply_dp): Hs 2.5 m,
+# 10 m/s wind and 0.5 m/s current, all from off the bow. The closed-loop test's scenario.
+# Lockstep: the DP answers each published tick on cmd_wrench_stamped (the tick's stamp).
+simulation:
+  rate_hz: 20
+  mode: lockstep
+  real_time_factor: 1.0       # for mode faster_than_realtime
+  seed: 11
+  duration_s: 900
+  lockstep_timeout_s: 10.0
+ros:
+  namespace: /supply
+  publish_rate_hz: 5
+vessel: supply               # starts at rest on the setpoint (the origin), heading North
+environment:
+  waves:
+    spectrum: jonswap
+    hs_m: 2.5
+    tp_s: 8.0
+    gamma: 3.3
+    direction_from_deg: 15.0
+    n_frequencies: 100
+  wind:
+    speed_mps: 10.0
+    direction_from_deg: 30.0
+  current:
+    speed_mps: 0.5
+    direction_to_deg: 200.0

@@ -1,0 +1,126 @@
+"""Recording: every topic of a running simulator for 30 simulated seconds into MCAP and
+sqlite3 rosbag2 files with tools/record.py (rosbags writer, cyclonedds reader), read back with
+the ROS 2 Jazzy and Humble type stores: message counts, header stamps monotonic and equal to
+/clock, no decode failures, and nothing the node publishes left out."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+
+import ros_types as rt
+from conftest import Peer, next_domain
+from loop_support import TOOLS, scenario, set_key
+
+SIM_S, RATE_HZ, PUBLISH_HZ = 30, 100, 50
+TICK_NS = 1_000_000_000 // PUBLISH_HZ
+N_TICKS = SIM_S * PUBLISH_HZ
+
+
+def _stamps(msg):
+    """Every header stamp a message carries (ns); /tf carries one per transform."""
+    if hasattr(msg, "header"):
+        return [msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec]
+    if hasattr(msg, "transforms"):
+        return [t.header.stamp.sec * 1_000_000_000 + t.header.stamp.nanosec for t in msg.transforms]
+    return []
+
+
+def _remote(peer, kind):
+    peer.refresh_discovery()
+    table = peer.publications if kind == "pub" else peer.subscriptions
+    return [s for s in table.values() if s.participant_key != peer.dp.guid and s.topic_name.startswith("rt/")]
+
+
+@pytest.fixture(scope="module")
+def bags(tmp_path_factory):
+    """Start the simulator at 4x real time and pause it, start both recorders, resume once
+    they are matched on every topic, record until the simulator exits at its duration."""
+    from conftest import start_node
+
+    out = tmp_path_factory.mktemp("bags")
+    text = scenario("otter_autopilot", mode="faster_than_realtime", real_time_factor=4.0, duration_s=SIM_S + 6,
+                    rate_hz=RATE_HZ, publish_rate_hz=PUBLISH_HZ)
+    # The peer calls ~/pause in rmw_cyclonedds_cpp's framing.
+    text = set_key(text, "namespace", "/otter\n  service_mapping: cyclonedds")
+    domain = next_domain()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
+    peer = Peer(domain)
+    node = start_node(text, domain=domain, peer=peer)
+    procs = {}
+    try:
+        pause = peer.service_client("/otter/vessel_sim/pause", rt.SetBoolRequest, rt.SetBoolResponse)
+        assert peer.call(pause, rt.SetBoolRequest(data=True)).success
+        time.sleep(1.0)  # every publication discovered
+        node_topics = {s.topic_name[2:] for s in _remote(peer, "pub")}
+        for storage in ("mcap", "sqlite3"):
+            procs[storage] = subprocess.Popen(
+                [sys.executable, str(TOOLS / "record.py"), str(out / storage), "-a", "--storage", storage, "--use-sim-time"],
+                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            )
+        # Matched when the node's topics each have two remote readers (the recorders).
+        deadline = time.monotonic() + 30
+        while not all(sum(1 for s in _remote(peer, "sub") if s.topic_name == "rt" + t) >= 2 for t in node_topics):
+            assert time.monotonic() < deadline, "recorders did not subscribe to every topic"
+            time.sleep(0.1)
+        time.sleep(1.0)  # and the node's writers have matched them
+        assert peer.call(pause, rt.SetBoolRequest(data=False)).success
+        node.proc.wait(timeout=SIM_S / 4.0 + 60)
+        time.sleep(1.0)
+    finally:
+        node.stop()
+        for p in procs.values():
+            p.send_signal(signal.SIGINT)
+        logs = {k: p.communicate(timeout=30) for k, p in procs.items()}
+    for k, p in procs.items():
+        assert p.returncode == 0, logs[k]
+    return {k: out / k for k in procs}, node_topics, logs
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+@pytest.mark.parametrize("distro", [Stores.ROS2_JAZZY, Stores.ROS2_HUMBLE])
+def test_every_topic_recorded_and_read_back(bags, storage, distro):
+    paths, node_topics, logs = bags
+    store = get_typestore(distro)
+    per_topic, clock, bag_times = {}, [], {}
+    with Reader(paths[storage]) as reader:
+        assert reader.metadata["storage_identifier"] == storage
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        for conn, t_bag, raw in reader.messages():
+            msg = store.deserialize_cdr(raw, conn.msgtype)  # raises on a decode failure
+            per_topic.setdefault(conn.topic, []).append(msg)
+            bag_times.setdefault(conn.topic, []).append(t_bag)
+            if conn.topic == "/clock":
+                clock.append(msg.clock.sec * 1_000_000_000 + msg.clock.nanosec)
+    missing = node_topics - set(topics)
+    assert not missing, f"not recorded: {missing}; recorder said {logs[storage][1]}"
+    assert "skipped" not in logs[storage][1]
+    # From the first tick after the pause to the last before the exit, every tick, once.
+    assert clock == sorted(set(clock)), "/clock increasing"
+    assert all(b - a == TICK_NS for a, b in zip(clock, clock[1:])), "no tick missing on /clock"
+    assert clock[-1] - clock[0] >= SIM_S * 1_000_000_000, "30 simulated seconds recorded"
+    expected = clock
+    counts = {t: len(m) for t, m in per_topic.items()}
+    print(storage, distro.name, counts)
+    clock_set = set(clock)
+    for topic, msgs in per_topic.items():
+        stamps = [s for m in msgs for s in _stamps(m)]
+        if topic == "/tf_static":
+            assert len(msgs) == 1  # latched: one message, received although sent before the match
+            continue
+        if not stamps:
+            continue
+        assert all(s in clock_set for s in stamps), f"{topic}: stamps not on /clock"
+        heads = [_stamps(m)[0] for m in msgs]
+        assert all(b > a for a, b in zip(heads, heads[1:])), f"{topic}: stamps not increasing"
+        assert all(b >= a for a, b in zip(bag_times[topic], bag_times[topic][1:])), f"{topic}: bag time"
+        if topic.startswith("/otter/") and topic.split("/")[-1] in ("odom", "pose", "twist", "accel") or "/wrench/" in topic:
+            # Every tick once: the same count as /clock, the same stamps.
+            assert heads == expected, topic
+    assert counts["/otter/odom"] == len(clock) >= N_TICKS
+    assert counts.get("/diagnostics", 0) >= 2  # 1 Hz of wall time, 7.5 s

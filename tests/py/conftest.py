@@ -71,6 +71,12 @@ ROS_DEFAULT_QOS = Qos(
     Policy.Durability.Volatile,
     Policy.History.KeepLast(10),
 )
+# Deep history for test readers that collect a window of samples.
+COLLECT_QOS = Qos(
+    Policy.Reliability.Reliable(duration(milliseconds=100)),
+    Policy.Durability.Volatile,
+    Policy.History.KeepLast(1000),
+)
 # What /tf_static uses in ROS 2 (tf2_ros::StaticTransformBroadcaster): transient local, keep-last 1.
 TF_STATIC_QOS = Qos(
     Policy.Reliability.Reliable(duration(milliseconds=100)),
@@ -172,6 +178,17 @@ class Peer:
                 raise AssertionError(f"{len(got)} of {count} samples before the timeout")
             time.sleep(0.005)
         return got
+
+    @staticmethod
+    def collect(readers, seconds):
+        """Take from every reader in turn for `seconds`: {key: [samples]} over one window."""
+        out = {k: [] for k in readers}
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            for k, r in readers.items():
+                out[k].extend(r.take(N=1000))
+            time.sleep(0.002)
+        return out
 
     @staticmethod
     def latest(reader, timeout=5.0):
@@ -294,3 +311,29 @@ def binary():
     path = sim_binary()
     assert path.is_file(), f"{path} missing: build with `cargo build --release` first"
     return path
+
+
+def scenario_yaml(mode="faster_than_realtime", rate_hz=100, publish_rate_hz=None, factor=5.0, namespace="/otter",
+                  vessel="otter", duration_s=None, lockstep_timeout_s=1.0, ros_extra="", environment=None, seed=1):
+    """A scenario for tests (calm water by default): the Otter on the node's defaults."""
+    publish_rate_hz = publish_rate_hz or rate_hz
+    lines = [
+        "simulation:",
+        f"  rate_hz: {rate_hz}",
+        f"  mode: {mode}",
+        f"  real_time_factor: {factor}",
+        f"  seed: {seed}",
+        f"  lockstep_timeout_s: {lockstep_timeout_s}",
+    ]
+    if duration_s is not None:
+        lines.append(f"  duration_s: {duration_s}")
+    lines += ["ros:", f"  namespace: {namespace}", f"  publish_rate_hz: {publish_rate_hz}", "  service_mapping: cyclonedds"]
+    lines += ["  " + l for l in ros_extra.splitlines() if l.strip()]
+    lines += [f"vessel: {vessel}"]
+    if environment:
+        lines += ["environment:"] + ["  " + l for l in environment.splitlines()]
+    return "\n".join(lines) + "\n"
+
+
+def stamp_ns(t):
+    return t.sec * 1_000_000_000 + t.nanosec

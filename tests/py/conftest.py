@@ -337,3 +337,38 @@ def scenario_yaml(mode="faster_than_realtime", rate_hz=100, publish_rate_hz=None
 
 def stamp_ns(t):
     return t.sec * 1_000_000_000 + t.nanosec
+
+
+class LockstepController:
+    """A controller in lockstep: for every odometry sample (tick k) it answers with a
+    `cmd_wrench_stamped` stamped with tick k's time; `law(odom) -> (force, torque)` in FLU."""
+
+    def __init__(self, peer, ns, law):
+        self.peer = peer
+        self.law = law
+        self.odom = peer.reader(f"{ns}/odom", rt.Odometry, qos=COLLECT_QOS)
+        self.accel = peer.reader(f"{ns}/accel", rt.AccelStamped, qos=COLLECT_QOS)
+        self.cmd = peer.writer(f"{ns}/cmd_wrench_stamped", rt.WrenchStamped)
+        Peer.wait_matched(self.odom)
+        Peer.wait_matched(self.cmd)
+        self.odoms = []
+        self.accels = []
+
+    def run(self, ticks, timeout=20.0):
+        deadline = time.monotonic() + timeout
+        while len(self.odoms) < ticks:
+            got = self.odom.take(N=100)
+            self.accels.extend(self.accel.take(N=100))
+            for o in got:
+                self.odoms.append(o)
+                force, torque = self.law(o)
+                self.cmd.write(rt.WrenchStamped(
+                    header=rt.Header(stamp=o.header.stamp, frame_id=o.child_frame_id),
+                    wrench=rt.Wrench(force=rt.Vector3(*force), torque=rt.Vector3(*torque))))
+            if not got:
+                if time.monotonic() > deadline:
+                    raise AssertionError(f"lockstep: {len(self.odoms)} of {ticks} ticks before the timeout")
+                time.sleep(0.0005)
+        time.sleep(0.05)
+        self.accels.extend(self.accel.take(N=1000))
+        return self.odoms

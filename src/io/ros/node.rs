@@ -674,6 +674,7 @@ impl Loop {
         let mut last_diag = (Instant::now(), 0u64);
         let duration_ticks = self.settings.duration_s.map(|d| (d / step_s).round() as u64);
         let mut step_once = false;
+        let mut lockstep_started = false;
 
         self.publish_static(self.stamp(epoch_ns, 0, step_ns));
         self.publish_state(self.stamp(epoch_ns, 0, step_ns), &mut stats);
@@ -724,9 +725,16 @@ impl Loop {
                             if self.shared.inbox.0.lock().unwrap().control_pending || self.stop.load(Ordering::Acquire) {
                                 continue;
                             }
+                            if !lockstep_started {
+                                // The run starts with its controller: until the first answer,
+                                // tick 0 is offered again (same stamp, same state) to late joiners.
+                                self.publish_state(Time::from_nanos(last_published_stamp), &mut stats);
+                                continue;
+                            }
                             stats.lockstep_timeouts += 1;
                             warn!("lockstep: no command stamped >= {} ns within {:?}; going on", last_published_stamp, timeout);
                         }
+                        lockstep_started = true;
                     }
                 }
             }

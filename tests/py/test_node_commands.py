@@ -1,0 +1,117 @@
+"""Commands over DDS: the thrusters deliver f = K n|n| from the vessel file, NaN/Inf or
+wrong-length commands are dropped and counted, and the watchdog zeroes thrust and tau."""
+
+import math
+import time
+
+import ros_types as rt
+import vessel_files
+from conftest import COLLECT_QOS, Peer, scenario_yaml
+
+NS = "/otter"
+
+
+def _diag(p):
+    return p.reader("/diagnostics", rt.DiagnosticArray, qos=COLLECT_QOS)
+
+
+def _values(d):
+    return {kv.key: kv.value for kv in d.status[0].values}
+
+
+def test_thruster_commands_deliver_the_thrust_curve(sim):
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50))
+    p = node.peer
+    thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    arr = p.writer(f"{NS}/thrusters/cmd", rt.Float64MultiArray)
+    port = p.writer(f"{NS}/thrusters/port/cmd", rt.Float64)
+    stbd = p.writer(f"{NS}/thrusters/starboard/cmd", rt.Float64)
+    for e in (thrust, arr, port, stbd):
+        Peer.wait_matched(e)
+    th = {t["name"]: t for t in vessel_files.thrusters("otter")}
+    k = th["port"]["thrust"]["k_ahead"]
+    y_port, y_stbd = th["port"]["position_m"][1], th["starboard"]["position_m"][1]
+
+    # Both ahead at 60 rad/s through the array (vessel file order): after ten time
+    # constants the shafts have converged, f = K n^2 each.
+    for _ in range(20):
+        arr.write(rt.Float64MultiArray(data=[60.0, 60.0]))
+        time.sleep(0.05)
+    w = Peer.latest(thrust).wrench
+    assert abs(w.force.x - 2 * k * 60.0**2) < 1e-3 * 2 * k * 60.0**2
+    assert abs(w.torque.z) < 1e-9
+
+    # Differential through the per-thruster topics: yaw moment N = -(y_p f_p + y_s f_s) in
+    # FRD (r x f, z component, f along x), and FLU's z axis is FRD's -z.
+    for _ in range(20):
+        port.write(rt.Float64(80.0))
+        stbd.write(rt.Float64(40.0))
+        time.sleep(0.05)
+    w = Peer.latest(thrust).wrench
+    f_p, f_s = k * 80.0**2, k * 40.0**2
+    n_frd = -(y_port * f_p + y_stbd * f_s)
+    assert abs(w.force.x - (f_p + f_s)) < 1e-3 * (f_p + f_s)
+    assert abs(w.torque.z - (-n_frd)) < 1e-3 * abs(n_frd)
+    assert w.torque.z < 0, "port faster than starboard turns the bow to starboard: negative yaw in FLU"
+
+
+def test_nan_and_wrong_length_commands_are_dropped_and_counted(sim):
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50))
+    p = node.peer
+    thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    odom = p.reader(f"{NS}/odom", rt.Odometry, qos=COLLECT_QOS)
+    diag = _diag(p)
+    cmd = p.writer(f"{NS}/cmd_wrench", rt.Wrench)
+    arr = p.writer(f"{NS}/thrusters/cmd", rt.Float64MultiArray)
+    for e in (thrust, odom, diag, cmd, arr):
+        Peer.wait_matched(e)
+    cmd.write(rt.Wrench(force=rt.Vector3(25.0, 0, 0)))
+    time.sleep(0.2)
+    assert abs(Peer.latest(thrust).wrench.force.x - 25.0) < 1e-9
+    bad = [
+        rt.Wrench(force=rt.Vector3(math.nan, 0, 0)),
+        rt.Wrench(torque=rt.Vector3(0, 0, math.inf)),
+        rt.Wrench(force=rt.Vector3(0, -math.inf, 0)),
+    ]
+    for m in bad:
+        cmd.write(m)
+    arr.write(rt.Float64MultiArray(data=[10.0, 10.0, 10.0]))  # three values for two thrusters
+    arr.write(rt.Float64MultiArray(data=[10.0, math.nan]))
+    time.sleep(0.3)
+    w = Peer.latest(thrust).wrench
+    assert abs(w.force.x - 25.0) < 1e-9 and w.torque.z == 0.0, "the last valid command still applies"
+    o = Peer.latest(odom)
+    assert all(math.isfinite(v) for v in (o.pose.pose.position.x, o.twist.twist.linear.x, o.twist.twist.angular.z))
+    cmd.write(rt.Wrench(force=rt.Vector3(25.0, 0, 0)))  # keep the watchdog quiet
+    d = Peer.take_until(diag, count=1, timeout=3)[0]
+    v = _values(d)
+    assert int(v["commands_dropped"]) == 5
+    assert int(v["commands_received"]) >= 1
+
+
+def test_watchdog_zeroes_thrust_after_the_timeout(sim):
+    # 4x real time: the 1 s (simulation time) timeout passes in 0.25 s of wall time.
+    node = sim(scenario_yaml(mode="faster_than_realtime", factor=4.0, rate_hz=50))
+    p = node.peer
+    thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    diag = _diag(p)
+    cmd = p.writer(f"{NS}/cmd_wrench", rt.Wrench)
+    for e in (thrust, diag, cmd):
+        Peer.wait_matched(e)
+    thrust.take(N=1000)
+    cmd.write(rt.Wrench(force=rt.Vector3(30.0, 0, 0), torque=rt.Vector3(0, 0, 5.0)))
+    got = Peer.collect({"t": thrust}, 1.0)["t"]
+    on = [m for m in got if m.wrench.force.x == 30.0]
+    off = [m for m in got if m.wrench.force.x == 0.0 and m.wrench.torque.z == 0.0]
+    assert on and off, "the command applied, then the watchdog zeroed it"
+    t_on = max(m.header.stamp.to_sec() for m in on)
+    t_first = min(m.header.stamp.to_sec() for m in on)
+    # Zeroed once the newest command is older than 1 s of simulation time.
+    assert 0.95 <= t_on - t_first + 0.02 <= 1.1, t_on - t_first
+    assert min(m.header.stamp.to_sec() for m in off if m.header.stamp.to_sec() > t_on) - t_first < 1.1
+    d = Peer.take_until(diag, lambda d: _values(d)["watchdog"] == "tripped", timeout=3)[0]
+    assert d.status[0].level == 1 and int(_values(d)["watchdog_trips"]) == 1
+    assert node.log().count("thrust and tau set to zero") == 1, "logged once"
+    # A new command clears it.
+    cmd.write(rt.Wrench(force=rt.Vector3(10.0, 0, 0)))
+    assert Peer.take_until(thrust, lambda m: m.wrench.force.x == 10.0, timeout=2)

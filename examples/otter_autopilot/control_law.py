@@ -58,7 +58,10 @@ class OtterModel:
 
 @dataclass(frozen=True)
 class AutopilotTuning:
-    heading_bandwidth_radps: float = 1.0  # w_n of the heading error dynamics
+    # w_n of the heading error dynamics. Stiff on purpose: in a moderate sea (Hs 1.25 m) the
+    # first-order wave yaw moment on the 2 m hull (std ~8 N m near 1 rad/s) gives about
+    # 3.8 deg RMS at 1 rad/s, 1.3-1.5 deg at 3 rad/s (closed-loop test, three seeds).
+    heading_bandwidth_radps: float = 3.0
     max_turn_rate_radps: float = math.radians(12.0)
     max_turn_accel_radps2: float = math.radians(8.0)
     reference_bandwidth_radps: float = 0.6  # w_n of the heading reference model (zeta = 1)

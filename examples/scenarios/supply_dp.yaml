@@ -16,8 +16,8 @@ environment:
   waves:
     spectrum: jonswap
     hs_m: 2.5
-    tp_s: 8.0
-    gamma: 3.3
+    tp_s: 7.0                # DNV-RP-C205: Tp / sqrt(Hs) = 4.4, inside JONSWAP's 3.6..5
+    gamma: 2.0               # DNV-RP-C205: gamma = exp(5.75 - 1.15 Tp / sqrt(Hs)) = 1.9
     direction_from_deg: 15.0
     n_frequencies: 100
   wind:

@@ -230,7 +230,7 @@ def stamp_of(rt, t_s: float):
 
 # ---------------------------------------------------------------- the two example loops
 
-def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, **scenario_values) -> LoopResult:
+def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, **scenario_values) -> LoopResult:
     """The Otter scenario in lockstep, driven by examples/otter_autopilot's control law over
     cyclonedds: odometry in, `thrusters/cmd` (stamped array, port then starboard) out."""
     import math
@@ -242,7 +242,7 @@ def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, **scenario_values
     peer = Peer(next_domain())
     odom = peer.reader("/otter/odom", rt.Odometry)
     cmd = peer.writer("/otter/thrusters/cmd", rt.Float64MultiArray)
-    law = HeadingSpeedAutopilot()
+    law = HeadingSpeedAutopilot(tuning=tuning)
     law.set_setpoint(math.radians(heading_deg), speed_mps)
 
     def answer(t_s, samples):
@@ -266,19 +266,19 @@ def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, **scenario_values
     )
 
 
-def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), wind_feed_forward=True, **scenario_values) -> LoopResult:
+def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, **scenario_values) -> LoopResult:
     """The supply vessel scenario in lockstep, driven by examples/supply_dp's control law over
     cyclonedds: odometry and `wrench/wind` of the same tick in, `cmd_wrench_stamped` out."""
     import marine_frames
     from conftest import Peer, next_domain
     import ros_types as rt
-    from supply_dp.control_law import DpController, DpTuning
+    from supply_dp.control_law import DpController
 
     peer = Peer(next_domain())
     odom = peer.reader("/supply/odom", rt.Odometry)
     wind = peer.reader("/supply/wrench/wind", rt.WrenchStamped)
     cmd = peer.writer("/supply/cmd_wrench_stamped", rt.WrenchStamped)
-    law = DpController(tuning=DpTuning(wind_feed_forward=wind_feed_forward))
+    law = DpController(tuning=tuning)
     law.set_setpoint(*setpoint)
 
     def wrench(stamp, frame, X, Y, N):

@@ -8,7 +8,7 @@ import numpy as np
 
 from loop_support import supply_dp_loop
 
-SETTLED_S = 300.0  # the integrators take up the mean current, wind and drift loads
+SETTLED_S = 120.0  # the integrators take up the mean current, wind and drift loads
 
 
 def test_supply_vessel_holds_position_and_heading_in_dp(sim):

@@ -142,12 +142,19 @@ def test_without_integrator_the_offset_is_disturbance_over_kp(otter_ref):
 def test_dp_error_is_taken_in_body_axes():
     law = DpController()
     law.set_setpoint(0.0, 0.0, math.radians(90.0))
-    # Heading East, 10 m North of the setpoint: the setpoint lies 10 m to starboard.
-    out = law.update(0.0, (10.0, 0.0, math.radians(90.0)), (0.0, 0.0, 0.0))
-    assert out.error_body == pytest.approx((0.0, -10.0, 0.0), abs=1e-12)
+    # Heading East, 2 m North of the setpoint: the setpoint lies 2 m to starboard.
+    out = law.update(0.0, (2.0, 0.0, math.radians(90.0)), (0.0, 0.0, 0.0))
+    assert out.error_body == pytest.approx((0.0, -2.0, 0.0), abs=1e-12)
     g = law.gains[1]
-    assert out.tau_body[1] == pytest.approx(10.0 * g.kp, rel=1e-12)  # pushes to starboard
-    assert out.position_error_m == pytest.approx(10.0)
+    assert not out.saturated
+    assert out.tau_body[1] == pytest.approx(2.0 * g.kp, rel=1e-12)  # pushes to starboard
+    assert out.position_error_m == pytest.approx(2.0)
+    # Far away, the force saturates at the limit, the integrator holds still.
+    far = DpController()
+    out = far.update(0.0, (50.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    out = far.update(1.0, (50.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    assert out.saturated and out.tau_body[0] == -far.tuning.max_force_n[0]
+    assert far._integral[0] == 0.0
 
 
 def test_dp_wind_feed_forward_cancels_the_measured_wind():
@@ -206,5 +213,8 @@ def test_dp_settles_on_setpoint_and_feed_forward_rejects_wind(supply_ref):
     gust = t >= 900.0
     # Feed-forward of the measured wind cancels it exactly: the linear plant does not move.
     assert np.max(with_ff[gust, 1]) < 0.05
-    # Without it the vessel drifts (the static deflection scale is |F| / K_p before the I-term acts).
-    assert np.max(without[gust, 1]) > 0.3
+    # Without it the vessel drifts: by about the static deflection |F| / K_p, since the
+    # integrator (pole at w / 10) is slow against the proportional action.
+    law = DpController()
+    static = math.hypot(3.0e4 / law.gains[0].kp, 6.0e4 / law.gains[1].kp)
+    assert 0.7 * static < np.max(without[gust, 1]) < 1.5 * static

@@ -10,7 +10,7 @@ latched topics such as /tf_static), and writes the CDR payloads unchanged with t
 package. Message types come from the rosbags type store of the chosen distro (tools/dds_types.py),
 so any standard ROS 2 message type records; topics of unknown types are skipped and listed.
 Bag timestamps are the receive time: wall clock by default, the newest /clock with
---use-sim-time (as `ros2 bag record --use-sim-time`). ROS_DOMAIN_ID selects the domain.
+--use-sim-time (as `ros2 bag record --use-sim-time`: 0 until the first /clock). ROS_DOMAIN_ID selects the domain.
 """
 
 from __future__ import annotations
@@ -120,7 +120,11 @@ class Recorder:
                     continue  # no data: a writer was disposed or went away
                 if t is clock:
                     self._clock_ns = sample.clock.sec * 1_000_000_000 + sample.clock.nanosec
-                stamp = self._clock_ns if (self.use_sim_time and self._clock_ns is not None) else time.time_ns()
+                if self.use_sim_time:
+                    # As a ROS node with use_sim_time: time 0 until the first /clock.
+                    stamp = self._clock_ns or 0
+                else:
+                    stamp = time.time_ns()
                 self.writer.write(t.connection, stamp, sample.serialize())
                 t.count += 1
                 n += 1

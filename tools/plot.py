@@ -144,6 +144,18 @@ def _bag_to_sim_time(clock):
 
 # ---------------------------------------------------------------- plotting
 
+def _gapped(t, y):
+    """Break the line where samples are missing (a gap of more than 3 typical steps)."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    if t.size < 3:
+        return t, y
+    dt = np.diff(t)
+    gaps = np.nonzero(dt > 3.0 * np.median(dt))[0]
+    if gaps.size == 0:
+        return t, y
+    return np.insert(t, gaps + 1, np.nan), np.insert(y, gaps + 1, np.nan)
+
+
 def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_setpoint_mps=None,
                  position_setpoint=None, title: str = "") -> dict[str, "object"]:
     """Matplotlib figures by file name; nothing is written."""
@@ -199,18 +211,25 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
     fig.suptitle(f"{title} heading and speed".strip())
     figs["heading_speed.png"] = fig
 
-    fig, axes = plt.subplots(3, 1, figsize=(8.0, 7.5), sharex=True)
+    # First-order wave loads are an order of magnitude above the slow ones: own column.
+    fig, axes = plt.subplots(3, 2, figsize=(11.0, 7.5), sharex=True)
     for load_name in LOADS:
         if f"{load_name}_X" not in run:
             continue
         tl = run.get(f"{load_name}_t", t)
-        for ax, dof in zip(axes, ("X", "Y", "N")):
-            ax.plot(tl, run[f"{load_name}_{dof}"], lw=0.9, label=load_name)
-    for ax, label in zip(axes, ("X surge (N)", "Y sway (N)", "N yaw (N m)")):
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.4)
-    axes[0].legend(loc="best", ncol=4)
-    axes[-1].set_xlabel("time (s)")
+        col = 0 if load_name == "waves" else 1
+        for row, dof in enumerate(("X", "Y", "N")):
+            axes[row, col].plot(*_gapped(tl, run[f"{load_name}_{dof}"]), lw=0.9, label=load_name)
+    for row, label in enumerate(("X surge (N)", "Y sway (N)", "N yaw (N m)")):
+        for col in (0, 1):
+            axes[row, col].grid(True, alpha=0.4)
+        axes[row, 0].set_ylabel(label)
+    axes[0, 0].set_title("first-order waves")
+    axes[0, 1].set_title("wind, wave drift, current")
+    for col in (0, 1):
+        if axes[0, col].lines:
+            axes[0, col].legend(loc="best", ncol=3)
+        axes[-1, col].set_xlabel("time (s)")
     fig.suptitle(f"{title} environment loads, body frame FRD".strip())
     figs["environment.png"] = fig
 
@@ -218,7 +237,7 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
     cmd_names = sorted(k[4:-2] for k in run if k.startswith("cmd_") and k.endswith("_t") and k != "cmd_wrench_t")
     csv_names = sorted(k[: -len("_speed")] for k in run if k.endswith("_speed"))
     for name in cmd_names:
-        axes[0].plot(run[f"cmd_{name}_t"], run[f"cmd_{name}"], lw=0.9, label=f"{name} command")
+        axes[0].plot(*_gapped(run[f"cmd_{name}_t"], run[f"cmd_{name}"]), lw=0.9, label=f"{name} command")
     for name in csv_names:
         axes[0].plot(t, run[f"{name}_speed"], lw=0.9, label=f"{name} shaft speed")
     axes[0].set_ylabel("thruster (rad/s)")

@@ -153,11 +153,13 @@ def _raw_odom(o):
     return [p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z]
 
 
-def run_closed_loop(start, ns: str, inputs: dict, writer, answer, zero_command, timeout_s=600.0) -> LoopResult:
+def run_closed_loop(start, ns: str, inputs: dict, writer, answer, zero_command, timeout_s=600.0,
+                    max_speed_up=None) -> LoopResult:
     """Drive a lockstep simulator: answer every published tick k >= 1 with `answer(t_s,
     samples) -> (command message, extra row)`, tick 0 (which may be published before this
     peer has matched) with `zero_command(stamp)`, until the node exits. `start()` starts the
-    node on the domain of `writer`'s participant, after the readers exist."""
+    node on the domain of `writer`'s participant, after the readers exist. `max_speed_up`
+    paces the loop (e.g. for a recorder that must keep up); None: as fast as it goes."""
     import numpy as np
     from cyclonedds.core import ReadCondition, SampleState, ViewState, InstanceState, WaitSet
     from cyclonedds.util import duration
@@ -182,6 +184,9 @@ def run_closed_loop(start, ns: str, inputs: dict, writer, answer, zero_command, 
                 continue  # answered above, whether or not it arrived
             t_s = stamp_ns * 1e-9
             msg, cmd_row, extra = answer(t_s, samples)
+            if max_speed_up and t_wall0 is not None:
+                due = t_wall0 + (t_s - rows_t[0]) / max_speed_up
+                time.sleep(max(0.0, due - time.monotonic()))
             writer.write(msg)
             now = time.monotonic()
             t_wall0 = now if t_wall0 is None else t_wall0
@@ -230,7 +235,8 @@ def stamp_of(rt, t_s: float):
 
 # ---------------------------------------------------------------- the two example loops
 
-def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, **scenario_values) -> LoopResult:
+def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, max_speed_up=None,
+                        **scenario_values) -> LoopResult:
     """The Otter scenario in lockstep, driven by examples/otter_autopilot's control law over
     cyclonedds: odometry in, `thrusters/cmd` (stamped array, port then starboard) out."""
     import math
@@ -263,10 +269,11 @@ def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, **sc
         cmd,
         answer,
         lambda stamp: thruster_array(rt, [0.0, 0.0], stamp),
+        max_speed_up=max_speed_up,
     )
 
 
-def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, **scenario_values) -> LoopResult:
+def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, max_speed_up=None, **scenario_values) -> LoopResult:
     """The supply vessel scenario in lockstep, driven by examples/supply_dp's control law over
     cyclonedds: odometry and `wrench/wind` of the same tick in, `cmd_wrench_stamped` out."""
     import marine_frames
@@ -309,4 +316,5 @@ def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, **scenario_values
         cmd,
         answer,
         lambda stamp: wrench(stamp, "supply/base_link", 0.0, 0.0, 0.0),
+        max_speed_up=max_speed_up,
     )

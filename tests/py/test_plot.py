@@ -114,8 +114,8 @@ def test_csv_figures_put_north_up_and_the_setpoints_where_asked(tmp_path):
     err = hs[2].lines[0].get_ydata()
     assert np.abs(err).max() <= 180.0 and err[0] == pytest.approx(-90.0)
     assert hs[1].lines[-1].get_ydata()[0] == 1.0  # the speed setpoint line
-    env = figs["environment.png"].axes
-    assert env[1].lines[0].get_ydata() == pytest.approx(c["wind"][1])
+    env = figs["environment.png"].axes  # 3 x 2, row-major: waves left, slow loads right
+    assert env[3].lines[0].get_ydata() == pytest.approx(c["wind"][1])
     assert len(figs["thrusters.png"].axes[0].lines) == 2  # left and right shaft speed
 
 
@@ -133,6 +133,13 @@ def test_main_writes_png_files(tmp_path, kind):
     for name in ("track.png", "heading_speed.png", "environment.png", "thrusters.png"):
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000, name
+
+
+def test_missing_samples_break_the_line_instead_of_bridging_it():
+    t = np.array([0.0, 0.1, 0.2, 0.3, 5.0, 5.1, 5.2])
+    tg, yg = plot._gapped(t, t * 2.0)
+    assert np.isnan(tg[4]) and np.isnan(yg[4]) and tg.size == t.size + 1
+    assert plot._gapped(t[:4], t[:4])[0].size == 4
 
 
 def test_a_bag_without_odometry_is_refused_with_its_name(tmp_path):

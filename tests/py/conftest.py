@@ -206,6 +206,7 @@ class Peer:
 
     # --- services (rmw_cyclonedds mapping: a 16-byte header in the payload) -------------
     _seq = itertools.count(1)
+    _settled = set()
 
     def service_client(self, ros_service, req_cls, resp_cls):
         req_topic = Topic(self.dp, "rq" + ros_service + "Request", req_cls)
@@ -217,8 +218,13 @@ class Peer:
     def call(self, client, request, timeout=10.0):
         """Send `request` (a *Request struct with the Cyclone header) and wait for its reply."""
         w, r = client
-        self.wait_matched(w, 1, timeout)
-        self.wait_matched(r, 1, timeout)
+        if id(w) not in self._settled:
+            self.wait_matched(w, 1, timeout)
+            self.wait_matched(r, 1, timeout)
+            # Discovery is asymmetric: our side may see the match before the node's side
+            # does, and a reply to a reader the node does not know yet is lost (volatile).
+            time.sleep(0.5)
+            self._settled.add(id(w))
         seq = next(Peer._seq)
         request.client_guid_low = list(self.dp.guid.bytes[8:16])
         request.seq_high, request.seq_low = seq >> 32, seq & 0xFFFFFFFF

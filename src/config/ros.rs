@@ -89,28 +89,49 @@ impl RosConfig {
         if !valid_base_name(&self.node_name) {
             return Err(err(
                 "node_name",
-                format!("'{}' is not a ROS 2 name (letters, digits, '_'; not starting with a digit)", self.node_name),
+                format!(
+                    "'{}' is not a ROS 2 name (letters, digits, '_'; not starting with a digit)",
+                    self.node_name
+                ),
             ));
         }
         if !valid_namespace(&self.namespace) {
             return Err(err(
                 "namespace",
-                format!("'{}' is not a ROS 2 namespace (e.g. /otter or /fleet/otter)", self.namespace),
+                format!(
+                    "'{}' is not a ROS 2 namespace (e.g. /otter or /fleet/otter)",
+                    self.namespace
+                ),
             ));
         }
         if !(self.publish_rate_hz.is_finite() && self.publish_rate_hz > 0.0) {
-            return Err(err("publish_rate_hz", format!("must be > 0 Hz, got {}", self.publish_rate_hz)));
+            return Err(err(
+                "publish_rate_hz",
+                format!("must be > 0 Hz, got {}", self.publish_rate_hz),
+            ));
         }
         if !(self.command_timeout_s.is_finite() && self.command_timeout_s > 0.0) {
-            return Err(err("command_timeout_s", format!("must be > 0 s, got {}", self.command_timeout_s)));
+            return Err(err(
+                "command_timeout_s",
+                format!("must be > 0 s, got {}", self.command_timeout_s),
+            ));
         }
-        for (k, v) in [("world_frame", &self.world_frame), ("body_frame", &self.body_frame)] {
+        for (k, v) in [
+            ("world_frame", &self.world_frame),
+            ("body_frame", &self.body_frame),
+        ] {
             if v.is_empty() || v.contains(char::is_whitespace) {
-                return Err(err(k, format!("'{v}' must be a non-empty frame id without spaces")));
+                return Err(err(
+                    k,
+                    format!("'{v}' must be a non-empty frame id without spaces"),
+                ));
             }
         }
         if self.domain_id.is_some_and(|d| d > 232) {
-            return Err(err("domain_id", "must be 0..=232 (the RTPS port mapping)".into()));
+            return Err(err(
+                "domain_id",
+                "must be 0..=232 (the RTPS port mapping)".into(),
+            ));
         }
         Ok(())
     }

@@ -35,7 +35,9 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
     let mut in_ros = false;
     let take = |i: &mut usize, flag: &str| -> Result<String, String> {
         *i += 1;
-        args.get(*i).cloned().ok_or_else(|| format!("--ros-args: {flag} needs a value"))
+        args.get(*i)
+            .cloned()
+            .ok_or_else(|| format!("--ros-args: {flag} needs a value"))
     };
     while i < args.len() {
         let a = args[i].as_str();
@@ -53,7 +55,8 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
             "--" => in_ros = false,
             "-r" | "--remap" => {
                 let v = take(&mut i, a)?;
-                let (from, to) = split_assign(&v).ok_or_else(|| format!("--ros-args -r '{v}': expected from:=to"))?;
+                let (from, to) = split_assign(&v)
+                    .ok_or_else(|| format!("--ros-args -r '{v}': expected from:=to"))?;
                 // `node:from:=to` applies to one node only; we are the only node here.
                 let from = match from.rsplit_once(':') {
                     Some((_node, f)) => f.to_string(),
@@ -68,7 +71,9 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
                     }
                     "__node" | "__name" => {
                         if !crate::config::ros::valid_base_name(to) {
-                            return Err(format!("--ros-args -r {from}:={to}: not a valid node name"));
+                            return Err(format!(
+                                "--ros-args -r {from}:={to}: not a valid node name"
+                            ));
                         }
                         out.node_name = Some(to.to_string());
                     }
@@ -82,11 +87,13 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
             }
             "-p" | "--param" => {
                 let v = take(&mut i, a)?;
-                let (name, value) = split_assign(&v).ok_or_else(|| format!("--ros-args -p '{v}': expected name:=value"))?;
+                let (name, value) = split_assign(&v)
+                    .ok_or_else(|| format!("--ros-args -p '{v}': expected name:=value"))?;
                 if name.is_empty() {
                     return Err(format!("--ros-args -p '{v}': empty parameter name"));
                 }
-                let value = yaml_to_param(value).map_err(|e| format!("--ros-args -p {name}: {e}"))?;
+                let value =
+                    yaml_to_param(value).map_err(|e| format!("--ros-args -p {name}: {e}"))?;
                 out.params.push(ParamSource::Value(name.to_string(), value));
             }
             "--params-file" => {
@@ -97,7 +104,10 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
             "-e" | "--enclave" => {
                 take(&mut i, a)?;
             }
-            "--disable-rosout-logs" | "--disable-stdout-logs" | "--enable-rosout-logs" | "--enable-stdout-logs" => {}
+            "--disable-rosout-logs"
+            | "--disable-stdout-logs"
+            | "--enable-rosout-logs"
+            | "--enable-stdout-logs" => {}
             other => return Err(format!("--ros-args: unknown argument '{other}'")),
         }
         i += 1;
@@ -111,8 +121,11 @@ fn split_assign(s: &str) -> Option<(&str, &str)> {
 
 /// A parameter value as rcl reads it: YAML scalars (true, 3, 2.5, text) and flow lists.
 pub fn yaml_to_param(text: &str) -> Result<ParameterValue, String> {
-    let v: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| format!("'{text}' is not a YAML value: {e}"))?;
-    value_to_param(&v).ok_or_else(|| format!("'{text}': expected a bool, number, string or a list of one of them"))
+    let v: serde_yaml::Value =
+        serde_yaml::from_str(text).map_err(|e| format!("'{text}' is not a YAML value: {e}"))?;
+    value_to_param(&v).ok_or_else(|| {
+        format!("'{text}': expected a bool, number, string or a list of one of them")
+    })
 }
 
 pub fn value_to_param(v: &serde_yaml::Value) -> Option<ParameterValue> {
@@ -131,7 +144,12 @@ pub fn value_to_param(v: &serde_yaml::Value) -> Option<ParameterValue> {
             } else if items.iter().all(|i| i.is_number()) {
                 ParameterValue::DoubleArray(items.iter().filter_map(Y::as_f64).collect())
             } else if items.iter().all(|i| i.is_string()) {
-                ParameterValue::StringArray(items.iter().filter_map(|i| i.as_str().map(String::from)).collect())
+                ParameterValue::StringArray(
+                    items
+                        .iter()
+                        .filter_map(|i| i.as_str().map(String::from))
+                        .collect(),
+                )
             } else {
                 return None;
             }
@@ -152,40 +170,60 @@ pub fn resolve_params(
     for s in sources {
         match s {
             ParamSource::Value(n, v) => out.push((n.clone(), v.clone())),
-            ParamSource::File(path) => out.extend(read_params_file(path, fully_qualified, node_name)?),
+            ParamSource::File(path) => {
+                out.extend(read_params_file(path, fully_qualified, node_name)?)
+            }
         }
     }
     Ok(out)
 }
 
-fn read_params_file(path: &Path, fqn: &str, node_name: &str) -> Result<Vec<(String, ParameterValue)>, String> {
+fn read_params_file(
+    path: &Path,
+    fqn: &str,
+    node_name: &str,
+) -> Result<Vec<(String, ParameterValue)>, String> {
     let shown = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("--params-file {shown}: {e}"))?;
-    let doc: serde_yaml::Value = serde_yaml::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
+    let doc: serde_yaml::Value =
+        serde_yaml::from_str(&text).map_err(|e| format!("{shown}: {e}"))?;
     let map = doc
         .as_mapping()
         .ok_or_else(|| format!("{shown}: expected a mapping of node names to `ros__parameters`"))?;
     let mut out = Vec::new();
     for (k, v) in map {
         let key = k.as_str().unwrap_or_default();
-        let applies = key == "/**" || key == fqn || key == node_name || key == fqn.trim_start_matches('/');
+        let applies =
+            key == "/**" || key == fqn || key == node_name || key == fqn.trim_start_matches('/');
         if !applies {
             continue;
         }
         let Some(params) = v.get("ros__parameters") else {
-            return Err(format!("{shown}: {key}: expected a `ros__parameters:` mapping"));
+            return Err(format!(
+                "{shown}: {key}: expected a `ros__parameters:` mapping"
+            ));
         };
         flatten("", params, &mut out).map_err(|e| format!("{shown}: {key}.ros__parameters.{e}"))?;
     }
     Ok(out)
 }
 
-fn flatten(prefix: &str, v: &serde_yaml::Value, out: &mut Vec<(String, ParameterValue)>) -> Result<(), String> {
+fn flatten(
+    prefix: &str,
+    v: &serde_yaml::Value,
+    out: &mut Vec<(String, ParameterValue)>,
+) -> Result<(), String> {
     match v.as_mapping() {
         Some(m) => {
             for (k, child) in m {
-                let k = k.as_str().ok_or_else(|| format!("{prefix}: keys must be strings"))?;
-                let name = if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
+                let k = k
+                    .as_str()
+                    .ok_or_else(|| format!("{prefix}: keys must be strings"))?;
+                let name = if prefix.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 flatten(&name, child, out)?;
             }
             Ok(())
@@ -228,22 +266,36 @@ mod tests {
         assert_eq!(rest, s(&["scenario.yaml", "tail"]));
         assert_eq!(a.namespace.as_deref(), Some("/boat1"));
         assert_eq!(a.node_name.as_deref(), Some("sim"));
-        assert_eq!(a.remaps, vec![("cmd_wrench".to_string(), "/ctrl/wrench".to_string())]);
+        assert_eq!(
+            a.remaps,
+            vec![("cmd_wrench".to_string(), "/ctrl/wrench".to_string())]
+        );
         assert_eq!(
             a.params,
             vec![
                 ParamSource::Value("use_sim_time".into(), ParameterValue::Boolean(true)),
-                ParamSource::Value("environment.wind.speed_mps".into(), ParameterValue::Integer(7)),
+                ParamSource::Value(
+                    "environment.wind.speed_mps".into(),
+                    ParameterValue::Integer(7)
+                ),
             ]
         );
     }
 
     #[test]
     fn refuses_bad_arguments_with_the_reason() {
-        assert!(parse(&s(&["--ros-args", "-r", "__ns:=relative"])).unwrap_err().contains("__ns"));
-        assert!(parse(&s(&["--ros-args", "-p", "novalue"])).unwrap_err().contains("name:=value"));
-        assert!(parse(&s(&["--ros-args", "--frobnicate"])).unwrap_err().contains("unknown"));
-        assert!(parse(&s(&["--ros-args", "-p"])).unwrap_err().contains("needs a value"));
+        assert!(parse(&s(&["--ros-args", "-r", "__ns:=relative"]))
+            .unwrap_err()
+            .contains("__ns"));
+        assert!(parse(&s(&["--ros-args", "-p", "novalue"]))
+            .unwrap_err()
+            .contains("name:=value"));
+        assert!(parse(&s(&["--ros-args", "--frobnicate"]))
+            .unwrap_err()
+            .contains("unknown"));
+        assert!(parse(&s(&["--ros-args", "-p"]))
+            .unwrap_err()
+            .contains("needs a value"));
     }
 
     #[test]
@@ -261,7 +313,10 @@ mod tests {
             p,
             vec![
                 ("use_sim_time".into(), ParameterValue::Boolean(true)),
-                ("environment.wind.speed_mps".into(), ParameterValue::Double(4.5)),
+                (
+                    "environment.wind.speed_mps".into(),
+                    ParameterValue::Double(4.5)
+                ),
             ]
         );
     }

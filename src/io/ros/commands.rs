@@ -87,7 +87,9 @@ impl Shared {
         let (lock, cv) = &*self.inbox;
         let g = lock.lock().unwrap();
         let (g, _) = cv
-            .wait_timeout_while(g, timeout, |i| i.answered_ns < tick_stamp_ns && !i.control_pending)
+            .wait_timeout_while(g, timeout, |i| {
+                i.answered_ns < tick_stamp_ns && !i.control_pending
+            })
             .unwrap();
         g.answered_ns >= tick_stamp_ns
     }
@@ -112,7 +114,10 @@ mod tests {
 
     #[test]
     fn label_stamps() {
-        assert_eq!(parse_label_stamp("stamp=12.000000500"), Some(12_000_000_500));
+        assert_eq!(
+            parse_label_stamp("stamp=12.000000500"),
+            Some(12_000_000_500)
+        );
         assert_eq!(parse_label_stamp("stamp=3.5"), Some(3_500_000_000));
         assert_eq!(parse_label_stamp("stamp=7"), Some(7_000_000_000));
         assert_eq!(parse_label_stamp("thrusters"), None);
@@ -125,6 +130,9 @@ mod tests {
         s.offer(false, None, |c| c.tau_body[0] = f64::NAN);
         s.offer(true, Some(5), |c| c.tau_body[0] = 3.0);
         let g = s.inbox.0.lock().unwrap();
-        assert_eq!((g.dropped, g.received, g.commands.tau_body[0], g.answered_ns), (1, 1, 3.0, 5));
+        assert_eq!(
+            (g.dropped, g.received, g.commands.tau_body[0], g.answered_ns),
+            (1, 1, 3.0, 5)
+        );
     }
 }

@@ -113,8 +113,9 @@ impl Frames {
     pub fn thruster_rotation(&self, direction_frd: &V3) -> Quaternion {
         // Rotation taking body x to the thrust direction, then into the convention.
         let d = NVector3::new(direction_frd[0], direction_frd[1], direction_frd[2]);
-        let q_frd = UnitQuaternion::rotation_between(&NVector3::x(), &d)
-            .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&NVector3::z_axis(), std::f64::consts::PI));
+        let q_frd = UnitQuaternion::rotation_between(&NVector3::x(), &d).unwrap_or_else(|| {
+            UnitQuaternion::from_axis_angle(&NVector3::z_axis(), std::f64::consts::PI)
+        });
         if self.enu() {
             // q(FLU <- thruster) = q(FLU <- FRD) q(FRD <- thruster) q(FRD <- FLU)^-1... the
             // thruster frame keeps the body's handedness: conjugate by the flip.

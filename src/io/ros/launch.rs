@@ -101,25 +101,46 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     let (origin, text, base) = match path {
         Some(p) => {
             let origin = p.display().to_string();
-            let text = std::fs::read_to_string(p).map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
-            (origin, text, p.parent().map(Path::to_path_buf).unwrap_or_default())
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
+            (
+                origin,
+                text,
+                p.parent().map(Path::to_path_buf).unwrap_or_default(),
+            )
         }
-        None => (EMBEDDED_ORIGIN.to_string(), EMBEDDED_DEFAULT.to_string(), Default::default()),
+        None => (
+            EMBEDDED_ORIGIN.to_string(),
+            EMBEDDED_DEFAULT.to_string(),
+            Default::default(),
+        ),
     };
     let doc: ScenarioDoc = parse_yaml(&text, &origin)?;
     let sim = &doc.simulation;
     let at = |k: &str, m: String| ConfigError::at(&origin, &text, k, m);
     if !(sim.rate_hz.is_finite() && sim.rate_hz > 0.0 && sim.rate_hz <= 10_000.0) {
-        return Err(at("simulation.rate_hz", format!("expected 0 < rate <= 10000 Hz, got {}", sim.rate_hz)));
+        return Err(at(
+            "simulation.rate_hz",
+            format!("expected 0 < rate <= 10000 Hz, got {}", sim.rate_hz),
+        ));
     }
     if !(sim.real_time_factor.is_finite() && sim.real_time_factor > 0.0) {
-        return Err(at("simulation.real_time_factor", format!("expected > 0, got {}", sim.real_time_factor)));
+        return Err(at(
+            "simulation.real_time_factor",
+            format!("expected > 0, got {}", sim.real_time_factor),
+        ));
     }
     if sim.duration_s.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
-        return Err(at("simulation.duration_s", "expected a duration > 0 s (or leave it out to run until stopped)".into()));
+        return Err(at(
+            "simulation.duration_s",
+            "expected a duration > 0 s (or leave it out to run until stopped)".into(),
+        ));
     }
     if !(sim.lockstep_timeout_s.is_finite() && sim.lockstep_timeout_s > 0.0) {
-        return Err(at("simulation.lockstep_timeout_s", format!("expected > 0 s, got {}", sim.lockstep_timeout_s)));
+        return Err(at(
+            "simulation.lockstep_timeout_s",
+            format!("expected > 0 s, got {}", sim.lockstep_timeout_s),
+        ));
     }
     doc.ros.validate(&origin, &text)?;
     for (k, v) in [("timeline", &doc.timeline), ("commands", &doc.commands)] {
@@ -143,30 +164,60 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     if eta.iter().chain(nu.iter()).any(|v| !v.is_finite()) {
         return Err(at("initial", "eta and nu must be finite".into()));
     }
-    let eta = Vector6::new(eta[0], eta[1], eta[2], eta[3] * deg, eta[4] * deg, eta[5] * deg);
+    let eta = Vector6::new(
+        eta[0],
+        eta[1],
+        eta[2],
+        eta[3] * deg,
+        eta[4] * deg,
+        eta[5] * deg,
+    );
     let nu = Vector6::new(nu[0], nu[1], nu[2], nu[3] * deg, nu[4] * deg, nu[5] * deg);
 
     let seed = sim.seed;
     let (o2, t2) = (origin.clone(), text.clone());
     let rebuild = move |tree: &Value| -> Result<crate::model::environment::Environment, String> {
-        let cfg: EnvironmentConfig = parse_value(tree.clone(), &o2, &t2, "environment").map_err(|e| e.to_string())?;
+        let cfg: EnvironmentConfig =
+            parse_value(tree.clone(), &o2, &t2, "environment").map_err(|e| e.to_string())?;
         build_environment(&cfg, None, None, seed, &o2, &t2).map_err(|e| e.to_string())
     };
-    let env_tree = if doc.environment.is_null() { Value::Mapping(Default::default()) } else { doc.environment.clone() };
-    let environment = rebuild(&env_tree).map_err(|m| ConfigError::new(&origin, None, "environment", m))?;
+    let env_tree = if doc.environment.is_null() {
+        Value::Mapping(Default::default())
+    } else {
+        doc.environment.clone()
+    };
+    let environment =
+        rebuild(&env_tree).map_err(|m| ConfigError::new(&origin, None, "environment", m))?;
     let thrusters = vessel.thrusters.clone();
-    let simulator = Simulator::new(vessel.vessel.clone(), thrusters, environment, State::new(eta, nu), 1.0 / sim.rate_hz);
+    let simulator = Simulator::new(
+        vessel.vessel.clone(),
+        thrusters,
+        environment,
+        State::new(eta, nu),
+        1.0 / sim.rate_hz,
+    );
     let host = ScenarioHost::new(simulator, env_tree, Box::new(rebuild));
 
     let mode = match sim.mode {
         ModeKind::Realtime => Mode::Paced { factor: 1.0 },
-        ModeKind::FasterThanRealtime => Mode::Paced { factor: sim.real_time_factor },
+        ModeKind::FasterThanRealtime => Mode::Paced {
+            factor: sim.real_time_factor,
+        },
         ModeKind::AsFastAsPossible => Mode::AsFastAsPossible,
         ModeKind::Paused => Mode::Paused,
-        ModeKind::Lockstep => Mode::Lockstep { timeout: Duration::from_secs_f64(sim.lockstep_timeout_s) },
+        ModeKind::Lockstep => Mode::Lockstep {
+            timeout: Duration::from_secs_f64(sim.lockstep_timeout_s),
+        },
     };
-    let settings = NodeSettings { ros: doc.ros.clone(), args, mode, rate_hz: sim.rate_hz, duration_s: sim.duration_s };
-    let plan = super::node::Plan::new(&settings).map_err(|m| ConfigError::new(&origin, None, "ros", m))?;
+    let settings = NodeSettings {
+        ros: doc.ros.clone(),
+        args,
+        mode,
+        rate_hz: sim.rate_hz,
+        duration_s: sim.duration_s,
+    };
+    let plan =
+        super::node::Plan::new(&settings).map_err(|m| ConfigError::new(&origin, None, "ros", m))?;
     let names: Vec<String> = vessel.thruster_names();
     let summary = format!(
         "scenario {origin}\n  vessel: {} thruster(s) [{}]\n  simulation: {:?} at {} Hz, seed {}, {}\n  {}",
@@ -181,5 +232,9 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         },
         plan.describe()
     );
-    Ok(Loaded { host, settings, summary })
+    Ok(Loaded {
+        host,
+        settings,
+        summary,
+    })
 }

@@ -163,7 +163,10 @@ impl<'de> Deserialize<'de> for Covariance {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("36 float64")
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut a: A) -> Result<Covariance, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Covariance, A::Error> {
                 let mut c = [0.0; 36];
                 for (i, v) in c.iter_mut().enumerate() {
                     *v = a
@@ -362,11 +365,17 @@ mod tests {
     fn time_splits_negative_and_positive_nanos() {
         assert_eq!(
             Time::from_nanos(1_500_000_000),
-            Time { sec: 1, nanosec: 500_000_000 }
+            Time {
+                sec: 1,
+                nanosec: 500_000_000
+            }
         );
         assert_eq!(
             Time::from_nanos(-1),
-            Time { sec: -1, nanosec: 999_999_999 }
+            Time {
+                sec: -1,
+                nanosec: 999_999_999
+            }
         );
         assert_eq!(Time::from_nanos(-1).to_nanos(), -1);
     }

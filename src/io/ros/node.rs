@@ -18,8 +18,8 @@ use log::{error, info, warn};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::parameters::raw;
 use ros2_client::{
-    rcl_interfaces as rcl, Context, Name, Node, NodeName, NodeOptions,
-    ParameterValue, Publisher, QosProfile, ServiceMapping, ServiceTypeName,
+    rcl_interfaces as rcl, Context, Name, Node, NodeName, NodeOptions, ParameterValue, Publisher,
+    QosProfile, ServiceMapping, ServiceTypeName,
 };
 use serde::Serialize;
 
@@ -37,12 +37,16 @@ use crate::model::Vector3 as V3;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Mode {
     /// Ticks at wall-clock rate times the factor (1 = real time).
-    Paced { factor: f64 },
+    Paced {
+        factor: f64,
+    },
     AsFastAsPossible,
     /// Starts paused; `~/step` advances, `~/pause false` resumes in real time.
     Paused,
     /// Publish tick k, wait (up to `timeout`) for a command stamped >= tick k, integrate.
-    Lockstep { timeout: Duration },
+    Lockstep {
+        timeout: Duration,
+    },
 }
 
 impl Mode {
@@ -119,8 +123,16 @@ impl Plan {
                 None => s.ros.discovery_range == DiscoveryRange::Localhost,
             },
         };
-        let ns = s.args.namespace.clone().unwrap_or_else(|| s.ros.namespace.clone());
-        let node = s.args.node_name.clone().unwrap_or_else(|| s.ros.node_name.clone());
+        let ns = s
+            .args
+            .namespace
+            .clone()
+            .unwrap_or_else(|| s.ros.namespace.clone());
+        let node = s
+            .args
+            .node_name
+            .clone()
+            .unwrap_or_else(|| s.ros.node_name.clone());
         let names = Names::new(&ns, &node, &s.args.remaps);
         let prefix = s.ros.frame_prefix.clone().unwrap_or_else(|| {
             let t = names.namespace.trim_start_matches('/');
@@ -195,7 +207,10 @@ enum Control {
     Reset(tokio::sync::oneshot::Sender<Result<(), String>>),
     Pause(bool, tokio::sync::oneshot::Sender<String>),
     Step(tokio::sync::oneshot::Sender<Result<String, String>>),
-    SetParams(Vec<(String, ParameterValue)>, tokio::sync::oneshot::Sender<Vec<Result<(), String>>>),
+    SetParams(
+        Vec<(String, ParameterValue)>,
+        tokio::sync::oneshot::Sender<Vec<Result<(), String>>>,
+    ),
 }
 
 type ParamTable = Arc<Mutex<Vec<(String, ParameterValue)>>>;
@@ -218,11 +233,17 @@ struct Pubs {
     diagnostics: Publisher<DiagnosticArray>,
 }
 
-fn publisher<M: RosMsg + Serialize>(node: &mut Node, names: &Names, name: &str, qos: &QosProfile) -> Result<Publisher<M>, String> {
+fn publisher<M: RosMsg + Serialize>(
+    node: &mut Node,
+    names: &Names,
+    name: &str,
+    qos: &QosProfile,
+) -> Result<Publisher<M>, String> {
     let t = node
         .create_topic(&topic_name(&names.resolve(name))?, M::type_name(), qos)
         .map_err(|e| format!("topic {name}: {e:?}"))?;
-    node.create_publisher(&t, None).map_err(|e| format!("publisher {name}: {e:?}"))
+    node.create_publisher(&t, None)
+        .map_err(|e| format!("publisher {name}: {e:?}"))
 }
 
 fn publish<M: Serialize>(p: &Publisher<M>, m: M, fails: &mut u64) {
@@ -245,16 +266,28 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     if plan.localhost_only {
         builder = builder.with_only_networks([Ipv4Addr::LOCALHOST]);
     }
-    let dp = builder.build().map_err(|e| format!("DDS participant on domain {}: {e:?}", plan.domain_id))?;
+    let dp = builder
+        .build()
+        .map_err(|e| format!("DDS participant on domain {}: {e:?}", plan.domain_id))?;
     let ctx = Context::from_domain_participant(dp).map_err(|e| format!("ROS context: {e:?}"))?;
-    let node_name = NodeName::new(&plan.names.namespace, &plan.names.node_name).map_err(|e| format!("node name: {e:?}"))?;
+    let node_name = NodeName::new(&plan.names.namespace, &plan.names.node_name)
+        .map_err(|e| format!("node name: {e:?}"))?;
     let mut node = ctx
-        .new_node(node_name, NodeOptions::new().enable_rosout(true).start_parameter_services(false))
+        .new_node(
+            node_name,
+            NodeOptions::new()
+                .enable_rosout(true)
+                .start_parameter_services(false),
+        )
         .map_err(|e| format!("node: {e:?}"))?;
     info!("{}", plan.describe());
 
     let lossless = !matches!(settings.mode, Mode::Paced { .. });
-    let qos = ros_default(if lossless { Some(Duration::from_millis(200)) } else { None });
+    let qos = ros_default(if lossless {
+        Some(Duration::from_millis(200))
+    } else {
+        None
+    });
     let sub_qos = ros_default(None);
     let names = plan.names.clone();
     let thrusters = host.thrusters();
@@ -269,29 +302,50 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         wrenches: {
             let mut v = Vec::new();
             for w in ["wind", "waves", "drift", "current", "thrust", "environment"] {
-                v.push((w, publisher(&mut node, &names, &format!("wrench/{w}"), &qos)?));
+                v.push((
+                    w,
+                    publisher(&mut node, &names, &format!("wrench/{w}"), &qos)?,
+                ));
             }
             v
         },
         wind: publisher(&mut node, &names, "environment/wind", &qos)?,
         current: publisher(&mut node, &names, "environment/current", &qos)?,
         elevation: publisher(&mut node, &names, "environment/wave_elevation", &qos)?,
-        tf: if settings.ros.publish_tf { Some(publisher(&mut node, &names, "/tf", &qos)?) } else { None },
+        tf: if settings.ros.publish_tf {
+            Some(publisher(&mut node, &names, "/tf", &qos)?)
+        } else {
+            None
+        },
         diagnostics: publisher(&mut node, &names, "/diagnostics", &qos)?,
     };
-    let tf_static_pub: Option<Publisher<TFMessage>> =
-        if settings.ros.publish_tf { Some(publisher(&mut node, &names, "/tf_static", &tf_static())?) } else { None };
+    let tf_static_pub: Option<Publisher<TFMessage>> = if settings.ros.publish_tf {
+        Some(publisher(&mut node, &names, "/tf_static", &tf_static())?)
+    } else {
+        None
+    };
 
     // --- commands -------------------------------------------------------------------
     let shared = Shared::new(thrusters.len());
     let n = thrusters.len();
-    let azimuth_idx: Vec<usize> = thrusters.iter().enumerate().filter(|(_, t)| t.azimuth).map(|(i, _)| i).collect();
+    let azimuth_idx: Vec<usize> = thrusters
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.azimuth)
+        .map(|(i, _)| i)
+        .collect();
     macro_rules! subscribe {
         ($ty:ty, $name:expr, |$m:ident| $body:expr) => {{
             let t = node
-                .create_topic(&topic_name(&names.resolve(&$name))?, <$ty>::type_name(), &sub_qos)
+                .create_topic(
+                    &topic_name(&names.resolve(AsRef::<str>::as_ref(&$name)))?,
+                    <$ty>::type_name(),
+                    &sub_qos,
+                )
                 .map_err(|e| format!("topic {}: {e:?}", $name))?;
-            let sub = node.create_subscription::<$ty>(&t, None).map_err(|e| format!("subscription {}: {e:?}", $name))?;
+            let sub = node
+                .create_subscription::<$ty>(&t, None)
+                .map_err(|e| format!("subscription {}: {e:?}", $name))?;
             let shared = shared.clone();
             runtime.spawn(async move {
                 let stream = sub.async_stream();
@@ -299,7 +353,11 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                 while let Some(r) = stream.next().await {
                     match r {
                         Ok(($m, _info)) => {
-                            let (valid, stamp, apply): (bool, Option<i64>, Box<dyn FnOnce(&mut crate::model::simulator::Commands) + Send>) = $body;
+                            let (valid, stamp, apply): (
+                                bool,
+                                Option<i64>,
+                                Box<dyn FnOnce(&mut crate::model::simulator::Commands) + Send>,
+                            ) = $body;
                             shared.offer(valid, stamp, apply);
                         }
                         // Undecodable samples are dropped commands too.
@@ -309,20 +367,28 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             });
         }};
     }
-    subscribe!(Wrench, "cmd_wrench".to_string(), |m| {
+    subscribe!(Wrench, "cmd_wrench", |m| {
         let tau = frames.tau_in(&m.force, &m.torque);
         (m.is_finite(), None, Box::new(move |c| c.tau_body = tau))
     });
-    subscribe!(WrenchStamped, "cmd_wrench_stamped".to_string(), |m| {
+    subscribe!(WrenchStamped, "cmd_wrench_stamped", |m| {
         let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
-        (m.wrench.is_finite(), Some(m.header.stamp.to_nanos()), Box::new(move |c| c.tau_body = tau))
+        (
+            m.wrench.is_finite(),
+            Some(m.header.stamp.to_nanos()),
+            Box::new(move |c| c.tau_body = tau),
+        )
     });
     let az_for_array = azimuth_idx.clone();
-    subscribe!(Float64MultiArray, "thrusters/cmd".to_string(), |m| {
+    subscribe!(Float64MultiArray, "thrusters/cmd", |m| {
         // n speeds, optionally followed by one angle per azimuth thruster (file order).
         let ok_len = m.data.len() == n || m.data.len() == n + az_for_array.len();
         let valid = ok_len && m.data.iter().all(|v| v.is_finite());
-        let stamp = m.layout.dim.first().and_then(|d| parse_label_stamp(&d.label));
+        let stamp = m
+            .layout
+            .dim
+            .first()
+            .and_then(|d| parse_label_stamp(&d.label));
         let data = m.data;
         let az = az_for_array.clone();
         (
@@ -341,12 +407,20 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     for (i, t) in thrusters.iter().enumerate() {
         subscribe!(Float64, format!("thrusters/{}/cmd", t.name), |m| {
             let v = m.data;
-            (v.is_finite(), None, Box::new(move |c| c.thruster_speed[i] = v))
+            (
+                v.is_finite(),
+                None,
+                Box::new(move |c| c.thruster_speed[i] = v),
+            )
         });
         if t.azimuth {
             subscribe!(Float64, format!("thrusters/{}/angle", t.name), |m| {
                 let v = frames.azimuth_in(m.data);
-                (v.is_finite(), None, Box::new(move |c| c.thruster_angle_rad[i] = v))
+                (
+                    v.is_finite(),
+                    None,
+                    Box::new(move |c| c.thruster_angle_rad[i] = v),
+                )
             });
         }
     }
@@ -372,14 +446,20 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         let (tx, sh) = (ctl_tx.clone(), shared.clone());
         runtime.spawn(async move {
             loop {
-                let Ok((id, _req)) = s.async_receive_request().await else { continue };
+                let Ok((id, _req)) = s.async_receive_request().await else {
+                    continue;
+                };
                 let (otx, orx) = tokio::sync::oneshot::channel();
                 let _ = tx.send(Control::Reset(otx));
                 sh.notify_control();
-                let r = orx.await.unwrap_or_else(|_| Err("simulation stopped".into()));
+                let r = orx
+                    .await
+                    .unwrap_or_else(|_| Err("simulation stopped".into()));
                 let resp = TriggerResponse {
                     success: r.is_ok(),
-                    message: r.err().unwrap_or_else(|| "reset to the initial state".into()),
+                    message: r
+                        .err()
+                        .unwrap_or_else(|| "reset to the initial state".into()),
                 };
                 let _ = s.async_send_response(id, resp).await;
             }
@@ -388,32 +468,58 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         let (tx, sh) = (ctl_tx.clone(), shared.clone());
         runtime.spawn(async move {
             loop {
-                let Ok((id, req)) = s.async_receive_request().await else { continue };
+                let Ok((id, req)) = s.async_receive_request().await else {
+                    continue;
+                };
                 let (otx, orx) = tokio::sync::oneshot::channel();
                 let _ = tx.send(Control::Pause(req.data, otx));
                 sh.notify_control();
                 let message = orx.await.unwrap_or_else(|_| "simulation stopped".into());
-                let _ = s.async_send_response(id, SetBoolResponse { success: true, message }).await;
+                let _ = s
+                    .async_send_response(
+                        id,
+                        SetBoolResponse {
+                            success: true,
+                            message,
+                        },
+                    )
+                    .await;
             }
         });
         let s = server!(TriggerRequest, TriggerResponse, "~/step", trigger_type());
         let (tx, sh) = (ctl_tx.clone(), shared.clone());
         runtime.spawn(async move {
             loop {
-                let Ok((id, _req)) = s.async_receive_request().await else { continue };
+                let Ok((id, _req)) = s.async_receive_request().await else {
+                    continue;
+                };
                 let (otx, orx) = tokio::sync::oneshot::channel();
                 let _ = tx.send(Control::Step(otx));
                 sh.notify_control();
-                let r = orx.await.unwrap_or_else(|_| Err("simulation stopped".into()));
+                let r = orx
+                    .await
+                    .unwrap_or_else(|_| Err("simulation stopped".into()));
                 let (success, message) = match r {
                     Ok(m) => (true, m),
                     Err(m) => (false, m),
                 };
-                let _ = s.async_send_response(id, TriggerResponse { success, message }).await;
+                let _ = s
+                    .async_send_response(id, TriggerResponse { success, message })
+                    .await;
             }
         });
     }
-    spawn_parameter_services(&mut node, &runtime, &names, plan.mapping, &srv_qos, params.clone(), ctl_tx.clone(), shared.clone(), &ctx)?;
+    spawn_parameter_services(
+        &mut node,
+        &runtime,
+        &names,
+        plan.mapping,
+        &srv_qos,
+        params.clone(),
+        ctl_tx.clone(),
+        shared.clone(),
+        &ctx,
+    )?;
 
     // --- stop on SIGINT / SIGTERM --------------------------------------------------------
     let stop = Arc::new(AtomicBool::new(false));
@@ -474,8 +580,14 @@ fn spawn_parameter_services(
     let ty = |n: &str| ServiceTypeName::new("rcl_interfaces", n);
     macro_rules! srv {
         ($req:ty, $resp:ty, $name:literal, $tn:literal) => {
-            node.create_server::<$req, $resp>(mapping, &topic_name(&names.resolve(concat!("~/", $name)))?, &ty($tn), qos.clone(), qos.clone())
-                .map_err(|e| format!("service ~/{}: {e:?}", $name))?
+            node.create_server::<$req, $resp>(
+                mapping,
+                &topic_name(&names.resolve(concat!("~/", $name)))?,
+                &ty($tn),
+                qos.clone(),
+                qos.clone(),
+            )
+            .map_err(|e| format!("service ~/{}: {e:?}", $name))?
         };
     }
     let events: Publisher<raw::ParameterEvent> = node
@@ -483,57 +595,108 @@ fn spawn_parameter_services(
         .map_err(|e| format!("/parameter_events: {e:?}"))?;
     let fqn = names.fully_qualified();
 
-    let s = srv!(rcl::GetParametersRequest, rcl::GetParametersResponse, "get_parameters", "GetParameters");
+    let s = srv!(
+        rcl::GetParametersRequest,
+        rcl::GetParametersResponse,
+        "get_parameters",
+        "GetParameters"
+    );
     let t = table.clone();
     runtime.spawn(async move {
         loop {
-            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let Ok((id, req)) = s.async_receive_request().await else {
+                continue;
+            };
             let values = {
                 let g = t.lock().unwrap();
                 req.names
                     .iter()
-                    .map(|n| g.iter().find(|(k, _)| k == n).map(|(_, v)| v.clone()).unwrap_or(ParameterValue::NotSet))
+                    .map(|n| {
+                        g.iter()
+                            .find(|(k, _)| k == n)
+                            .map(|(_, v)| v.clone())
+                            .unwrap_or(ParameterValue::NotSet)
+                    })
                     .map(raw::ParameterValue::from)
                     .collect()
             };
-            let _ = s.async_send_response(id, rcl::GetParametersResponse { values }).await;
+            let _ = s
+                .async_send_response(id, rcl::GetParametersResponse { values })
+                .await;
         }
     });
-    let s = srv!(rcl::GetParameterTypesRequest, rcl::GetParameterTypesResponse, "get_parameter_types", "GetParameterTypes");
+    let s = srv!(
+        rcl::GetParameterTypesRequest,
+        rcl::GetParameterTypesResponse,
+        "get_parameter_types",
+        "GetParameterTypes"
+    );
     let t = table.clone();
     runtime.spawn(async move {
         loop {
-            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let Ok((id, req)) = s.async_receive_request().await else {
+                continue;
+            };
             let values = {
                 let g = t.lock().unwrap();
                 req.names
                     .iter()
-                    .map(|n| g.iter().find(|(k, _)| k == n).map(|(_, v)| ParameterValue::to_parameter_type_raw(v)).unwrap_or(0))
+                    .map(|n| {
+                        g.iter()
+                            .find(|(k, _)| k == n)
+                            .map(|(_, v)| ParameterValue::to_parameter_type_raw(v))
+                            .unwrap_or(0)
+                    })
                     .collect()
             };
-            let _ = s.async_send_response(id, rcl::GetParameterTypesResponse { values }).await;
+            let _ = s
+                .async_send_response(id, rcl::GetParameterTypesResponse { values })
+                .await;
         }
     });
-    let s = srv!(rcl::ListParametersRequest, rcl::ListParametersResponse, "list_parameters", "ListParameters");
+    let s = srv!(
+        rcl::ListParametersRequest,
+        rcl::ListParametersResponse,
+        "list_parameters",
+        "ListParameters"
+    );
     let t = table.clone();
     runtime.spawn(async move {
         loop {
-            let Ok((id, req)) = s.async_receive_request().await else { continue };
+            let Ok((id, req)) = s.async_receive_request().await else {
+                continue;
+            };
             let result = {
                 let g = t.lock().unwrap();
                 let names: Vec<String> = g
                     .iter()
                     .map(|(k, _)| k.clone())
-                    .filter(|k| req.prefixes.is_empty() || req.prefixes.iter().any(|p| k == p || k.starts_with(&format!("{p}."))))
+                    .filter(|k| {
+                        req.prefixes.is_empty()
+                            || req
+                                .prefixes
+                                .iter()
+                                .any(|p| k == p || k.starts_with(&format!("{p}.")))
+                    })
                     .collect();
-                let mut prefixes: Vec<String> = names.iter().filter_map(|k| k.rsplit_once('.').map(|(p, _)| p.to_string())).collect();
+                let mut prefixes: Vec<String> = names
+                    .iter()
+                    .filter_map(|k| k.rsplit_once('.').map(|(p, _)| p.to_string()))
+                    .collect();
                 prefixes.dedup();
                 rcl::ListParametersResult { names, prefixes }
             };
-            let _ = s.async_send_response(id, rcl::ListParametersResponse { result }).await;
+            let _ = s
+                .async_send_response(id, rcl::ListParametersResponse { result })
+                .await;
         }
     });
-    let s = srv!(rcl::DescribeParametersRequest, rcl::DescribeParametersResponse, "describe_parameters", "DescribeParameters");
+    let s = srv!(
+        rcl::DescribeParametersRequest,
+        rcl::DescribeParametersResponse,
+        "describe_parameters",
+        "DescribeParameters"
+    );
     let t = table.clone();
     runtime.spawn(async move {
         loop {
@@ -560,27 +723,48 @@ fn spawn_parameter_services(
             let _ = s.async_send_response(id, rcl::DescribeParametersResponse { values }).await;
         }
     });
-    let s = srv!(rcl::SetParametersRequest, rcl::SetParametersResponse, "set_parameters", "SetParameters");
+    let s = srv!(
+        rcl::SetParametersRequest,
+        rcl::SetParametersResponse,
+        "set_parameters",
+        "SetParameters"
+    );
     runtime.spawn(async move {
         loop {
-            let Ok((id, req)) = s.async_receive_request().await else { continue };
-            let list: Vec<(String, ParameterValue)> =
-                req.parameter.iter().cloned().map(|p| (p.name, ParameterValue::from(p.value))).collect();
+            let Ok((id, req)) = s.async_receive_request().await else {
+                continue;
+            };
+            let list: Vec<(String, ParameterValue)> = req
+                .parameter
+                .iter()
+                .cloned()
+                .map(|p| (p.name, ParameterValue::from(p.value)))
+                .collect();
             let (otx, orx) = tokio::sync::oneshot::channel();
             let _ = ctl.send(Control::SetParams(list.clone(), otx));
             shared.notify_control();
-            let results = orx.await.unwrap_or_else(|_| vec![Err("simulation stopped".into()); list.len()]);
+            let results = orx
+                .await
+                .unwrap_or_else(|_| vec![Err("simulation stopped".into()); list.len()]);
             let changed: Vec<raw::Parameter> = list
                 .iter()
                 .zip(&results)
                 .filter(|(_, r)| r.is_ok())
-                .map(|((n, v), _)| raw::Parameter { name: n.clone(), value: v.clone().into() })
+                .map(|((n, v), _)| raw::Parameter {
+                    name: n.clone(),
+                    value: v.clone().into(),
+                })
                 .collect();
             let results = results
                 .into_iter()
-                .map(|r| raw::SetParametersResult { successful: r.is_ok(), reason: r.err().unwrap_or_default() })
+                .map(|r| raw::SetParametersResult {
+                    successful: r.is_ok(),
+                    reason: r.err().unwrap_or_default(),
+                })
                 .collect();
-            let _ = s.async_send_response(id, rcl::SetParametersResponse { results }).await;
+            let _ = s
+                .async_send_response(id, rcl::SetParametersResponse { results })
+                .await;
             if !changed.is_empty() {
                 let _ = events.publish(raw::ParameterEvent {
                     stamp: ros2_client::builtin_interfaces::Time::now(),
@@ -628,7 +812,10 @@ impl Loop {
     }
 
     fn refresh_params(&self) {
-        let mut v = vec![("use_sim_time".to_string(), ParameterValue::Boolean(self.use_sim_time))];
+        let mut v = vec![(
+            "use_sim_time".to_string(),
+            ParameterValue::Boolean(self.use_sim_time),
+        )];
         v.extend(self.host.parameters());
         *self.params.lock().unwrap() = v;
     }
@@ -641,14 +828,21 @@ impl Loop {
         // still agree); the other modes start at 0 so that a run is reproducible.
         let epoch_ns = if let Mode::Paced { factor } = configured {
             if factor == 1.0 {
-                std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos() as i64).unwrap_or(0)
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map(|d| d.as_nanos() as i64)
+                    .unwrap_or(0)
             } else {
                 0
             }
         } else {
             0
         };
-        for (name, value) in crate::io::ros::args::resolve_params(&self.settings.args.params, &self.fqn, &self.plan.names.node_name)? {
+        for (name, value) in crate::io::ros::args::resolve_params(
+            &self.settings.args.params,
+            &self.fqn,
+            &self.plan.names.node_name,
+        )? {
             if name == "use_sim_time" {
                 self.use_sim_time = matches!(value, ParameterValue::Boolean(true));
                 continue;
@@ -672,7 +866,10 @@ impl Loop {
         let mut fault: Option<String> = None;
         let started = Instant::now();
         let mut last_diag = (Instant::now(), 0u64);
-        let duration_ticks = self.settings.duration_s.map(|d| (d / step_s).round() as u64);
+        let duration_ticks = self
+            .settings
+            .duration_s
+            .map(|d| (d / step_s).round() as u64);
         let mut step_once = false;
         let mut lockstep_started = false;
 
@@ -686,17 +883,41 @@ impl Loop {
             }
             // Service and parameter requests, between ticks.
             while let Ok(c) = self.ctl_rx.try_recv() {
-                self.handle(c, &mut paused, &mut step_once, &mut anchor, tick, &mut fault);
+                self.handle(
+                    c,
+                    &mut paused,
+                    &mut step_once,
+                    &mut anchor,
+                    tick,
+                    &mut fault,
+                );
             }
             self.shared.inbox.0.lock().unwrap().control_pending = false;
 
             if last_diag.0.elapsed() >= Duration::from_secs(1) {
-                self.publish_diagnostics(&mut stats, &mut last_diag, tick, step_s, epoch_ns, step_ns, paused, watchdog_tripped, fault.as_deref());
+                self.publish_diagnostics(
+                    &mut stats,
+                    &mut last_diag,
+                    tick,
+                    step_s,
+                    epoch_ns,
+                    step_ns,
+                    paused,
+                    watchdog_tripped,
+                    fault.as_deref(),
+                );
             }
             if (paused || fault.is_some()) && !step_once {
                 // Wait for a request (or the stop signal) without spinning.
                 match self.ctl_rx.recv_timeout(Duration::from_millis(50)) {
-                    Ok(c) => self.handle(c, &mut paused, &mut step_once, &mut anchor, tick, &mut fault),
+                    Ok(c) => self.handle(
+                        c,
+                        &mut paused,
+                        &mut step_once,
+                        &mut anchor,
+                        tick,
+                        &mut fault,
+                    ),
                     Err(mpsc::RecvTimeoutError::Timeout) => {}
                     Err(mpsc::RecvTimeoutError::Disconnected) => break,
                 }
@@ -707,7 +928,10 @@ impl Loop {
                 match configured {
                     Mode::Paced { .. } | Mode::Paused => {
                         // Tick k+1 is due at anchor + (k+1-k0) h / factor: no drift, ever.
-                        let due = anchor.0 + Duration::from_nanos((((tick + 1 - anchor.1) as f64) * step_ns as f64 / factor) as u64);
+                        let due = anchor.0
+                            + Duration::from_nanos(
+                                (((tick + 1 - anchor.1) as f64) * step_ns as f64 / factor) as u64,
+                            );
                         let now = Instant::now();
                         if now > due {
                             // Late: run the tick now (never skipped), and count it.
@@ -722,24 +946,41 @@ impl Loop {
                     Mode::Lockstep { timeout } => {
                         if !self.shared.wait_answer(last_published_stamp, timeout) {
                             // A request woke us (serve it first), or the controller did not answer.
-                            if self.shared.inbox.0.lock().unwrap().control_pending || self.stop.load(Ordering::Acquire) {
+                            if self.shared.inbox.0.lock().unwrap().control_pending
+                                || self.stop.load(Ordering::Acquire)
+                            {
                                 continue;
                             }
                             if !lockstep_started {
                                 // The run starts with its controller: until the first answer,
                                 // tick 0 is offered again (same stamp, same state) to late joiners.
-                                self.publish_state(Time::from_nanos(last_published_stamp), &mut stats);
+                                self.publish_state(
+                                    Time::from_nanos(last_published_stamp),
+                                    &mut stats,
+                                );
                                 continue;
                             }
                             stats.lockstep_timeouts += 1;
-                            warn!("lockstep: no command stamped >= {} ns within {:?}; going on", last_published_stamp, timeout);
+                            warn!(
+                                "lockstep: no command stamped >= {} ns within {:?}; going on",
+                                last_published_stamp, timeout
+                            );
                         }
                         lockstep_started = true;
                     }
                 }
             }
             step_once = false;
-            self.tick(&mut stats, &mut tick, step_ns, epoch_ns, &mut watchdog_tripped, timeout_ns, &mut fault, &mut last_published_stamp);
+            self.tick(
+                &mut stats,
+                &mut tick,
+                step_ns,
+                epoch_ns,
+                &mut watchdog_tripped,
+                timeout_ns,
+                &mut fault,
+                &mut last_published_stamp,
+            );
         }
 
         let wall = started.elapsed().as_secs_f64();
@@ -778,7 +1019,10 @@ impl Loop {
             };
             if stale {
                 if !*watchdog_tripped {
-                    warn!("no command for {} s (simulation time): thrust and tau set to zero", self.settings.ros.command_timeout_s);
+                    warn!(
+                        "no command for {} s (simulation time): thrust and tau set to zero",
+                        self.settings.ros.command_timeout_s
+                    );
                     stats.watchdog_trips += 1;
                     *watchdog_tripped = true;
                 }
@@ -801,8 +1045,10 @@ impl Loop {
         }
         *tick += 1;
         stats.ticks += 1;
-        self.shared.sim_now_ns.store(*tick as i64 * step_ns, Ordering::Release);
-        if *tick % self.plan.publish_every == 0 {
+        self.shared
+            .sim_now_ns
+            .store(*tick as i64 * step_ns, Ordering::Release);
+        if (*tick).is_multiple_of(self.plan.publish_every) {
             let stamp = self.stamp(epoch_ns, *tick, step_ns);
             self.publish_state(stamp, stats);
             *last_published_stamp = stamp.to_nanos();
@@ -842,9 +1088,14 @@ impl Loop {
             Control::Step(reply) => {
                 if *paused {
                     *step_once = true;
-                    let _ = reply.send(Ok(format!("stepped one tick from t = {:.6} s", tick as f64 * self.host.step_s())));
+                    let _ = reply.send(Ok(format!(
+                        "stepped one tick from t = {:.6} s",
+                        tick as f64 * self.host.step_s()
+                    )));
                 } else {
-                    let _ = reply.send(Err("not paused: ~/step advances one tick while paused".into()));
+                    let _ = reply.send(Err(
+                        "not paused: ~/step advances one tick while paused".into()
+                    ));
                 }
             }
             Control::SetParams(list, reply) => {
@@ -874,18 +1125,27 @@ impl Loop {
         let Some(p) = &self.tf_static else { return };
         let f = &self.plan.frames;
         let enu = self.frames.convention == FrameConvention::EnuFlu;
-        let header = |frame: &str| Header { stamp, frame_id: frame.to_string() };
+        let header = |frame: &str| Header {
+            stamp,
+            frame_id: frame.to_string(),
+        };
         let mut transforms = vec![
             TransformStamped {
                 header: header(&f.world),
                 child_frame_id: f.world_companion.clone(),
                 // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
-                transform: Transform { translation: Vector3::default(), rotation: to_msg_q(&q_enu_from_ned()) },
+                transform: Transform {
+                    translation: Vector3::default(),
+                    rotation: to_msg_q(&q_enu_from_ned()),
+                },
             },
             TransformStamped {
                 header: header(&f.body),
                 child_frame_id: f.body_companion.clone(),
-                transform: Transform { translation: Vector3::default(), rotation: to_msg_q(&q_frd_from_flu()) },
+                transform: Transform {
+                    translation: Vector3::default(),
+                    rotation: to_msg_q(&q_frd_from_flu()),
+                },
             },
         ];
         let _ = enu;
@@ -909,12 +1169,28 @@ impl Loop {
         let f = &self.plan.frames;
         let fr = &self.frames;
         let fails = &mut stats.publish_failures;
-        let world_h = Header { stamp, frame_id: f.world.clone() };
-        let body_h = Header { stamp, frame_id: f.body.clone() };
+        let world_h = Header {
+            stamp,
+            frame_id: f.world.clone(),
+        };
+        let body_h = Header {
+            stamp,
+            frame_id: f.body.clone(),
+        };
         let pos = fr.world_vec(&V3::new(s.eta[0], s.eta[1], s.eta[2]));
-        let pose = Pose { position: Point { x: pos.x, y: pos.y, z: pos.z }, orientation: fr.attitude(&s.attitude_wxyz) };
+        let pose = Pose {
+            position: Point {
+                x: pos.x,
+                y: pos.y,
+                z: pos.z,
+            },
+            orientation: fr.attitude(&s.attitude_wxyz),
+        };
         let (lin, ang) = fr.body_pair(&s.nu);
-        let twist = Twist { linear: lin, angular: ang };
+        let twist = Twist {
+            linear: lin,
+            angular: ang,
+        };
         let (alin, aang) = fr.body_pair(&s.nu_dot);
 
         publish(&self.pubs.clock, Clock { clock: stamp }, fails);
@@ -923,14 +1199,44 @@ impl Loop {
             Odometry {
                 header: world_h.clone(),
                 child_frame_id: f.body.clone(),
-                pose: PoseWithCovariance { pose, covariance: Covariance::default() },
-                twist: TwistWithCovariance { twist, covariance: Covariance::default() },
+                pose: PoseWithCovariance {
+                    pose,
+                    covariance: Covariance::default(),
+                },
+                twist: TwistWithCovariance {
+                    twist,
+                    covariance: Covariance::default(),
+                },
             },
             fails,
         );
-        publish(&self.pubs.pose, PoseStamped { header: world_h.clone(), pose }, fails);
-        publish(&self.pubs.twist, TwistStamped { header: body_h.clone(), twist }, fails);
-        publish(&self.pubs.accel, AccelStamped { header: body_h.clone(), accel: Accel { linear: alin, angular: aang } }, fails);
+        publish(
+            &self.pubs.pose,
+            PoseStamped {
+                header: world_h.clone(),
+                pose,
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.twist,
+            TwistStamped {
+                header: body_h.clone(),
+                twist,
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.accel,
+            AccelStamped {
+                header: body_h.clone(),
+                accel: Accel {
+                    linear: alin,
+                    angular: aang,
+                },
+            },
+            fails,
+        );
         let l = &out.loads;
         for (name, p) in &self.pubs.wrenches {
             let six = match *name {
@@ -942,23 +1248,65 @@ impl Loop {
                 _ => &l.environment,
             };
             let (force, torque) = fr.body_pair(six);
-            publish(p, WrenchStamped { header: body_h.clone(), wrench: Wrench { force, torque } }, fails);
+            publish(
+                p,
+                WrenchStamped {
+                    header: body_h.clone(),
+                    wrench: Wrench { force, torque },
+                },
+                fails,
+            );
         }
         let e = &out.environment;
-        publish(&self.pubs.wind, Vector3Stamped { header: world_h.clone(), vector: fr.world_vec(&e.wind_ned_mps) }, fails);
-        publish(&self.pubs.current, Vector3Stamped { header: world_h.clone(), vector: fr.world_vec(&e.current_ned_mps) }, fails);
+        publish(
+            &self.pubs.wind,
+            Vector3Stamped {
+                header: world_h.clone(),
+                vector: fr.world_vec(&e.wind_ned_mps),
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.current,
+            Vector3Stamped {
+                header: world_h.clone(),
+                vector: fr.world_vec(&e.current_ned_mps),
+            },
+            fails,
+        );
         // The sea surface at the craft: x, y its horizontal position, z the elevation
         // (up in ENU; NED's z points down, so there it is -elevation).
-        let z = if fr.convention == FrameConvention::EnuFlu { e.wave_elevation_m } else { -e.wave_elevation_m };
-        publish(&self.pubs.elevation, PointStamped { header: world_h, point: Point { x: pos.x, y: pos.y, z } }, fails);
+        let z = if fr.convention == FrameConvention::EnuFlu {
+            e.wave_elevation_m
+        } else {
+            -e.wave_elevation_m
+        };
+        publish(
+            &self.pubs.elevation,
+            PointStamped {
+                header: world_h,
+                point: Point {
+                    x: pos.x,
+                    y: pos.y,
+                    z,
+                },
+            },
+            fails,
+        );
         if let Some(tf) = &self.pubs.tf {
             publish(
                 tf,
                 TFMessage {
                     transforms: vec![TransformStamped {
-                        header: Header { stamp, frame_id: f.world.clone() },
+                        header: Header {
+                            stamp,
+                            frame_id: f.world.clone(),
+                        },
                         child_frame_id: f.body.clone(),
-                        transform: Transform { translation: pos, rotation: pose.orientation },
+                        transform: Transform {
+                            translation: pos,
+                            rotation: pose.orientation,
+                        },
                     }],
                 },
                 fails,
@@ -984,12 +1332,21 @@ impl Loop {
         let (p50, p99, max) = Jitter::stats(&stats.jitter.window);
         stats.jitter.window.clear();
         let g = self.shared.inbox.0.lock().unwrap();
-        let age = g.last_rx_ns.map(|t| (tick as f64 * step_s) - t as f64 * 1e-9);
+        let age = g
+            .last_rx_ns
+            .map(|t| (tick as f64 * step_s) - t as f64 * 1e-9);
         let (received, dropped) = (g.received, g.dropped);
         drop(g);
-        let mode = if paused { "paused" } else { self.settings.mode.name() };
+        let mode = if paused {
+            "paused"
+        } else {
+            self.settings.mode.name()
+        };
         let warn = if watchdog {
-            Some(format!("no command for {} s: thrust and tau zeroed", self.settings.ros.command_timeout_s))
+            Some(format!(
+                "no command for {} s: thrust and tau zeroed",
+                self.settings.ros.command_timeout_s
+            ))
         } else {
             None
         };
@@ -1004,15 +1361,31 @@ impl Loop {
             ("tick_jitter_max_us", format!("{max:.1}")),
             ("commands_received", received.to_string()),
             ("commands_dropped", dropped.to_string()),
-            ("command_age_s", age.map(|a| format!("{a:.3}")).unwrap_or_else(|| "none".into())),
-            ("watchdog", if watchdog { "tripped".into() } else { "ok".to_string() }),
+            (
+                "command_age_s",
+                age.map(|a| format!("{a:.3}"))
+                    .unwrap_or_else(|| "none".into()),
+            ),
+            (
+                "watchdog",
+                if watchdog {
+                    "tripped".into()
+                } else {
+                    "ok".to_string()
+                },
+            ),
             ("watchdog_trips", stats.watchdog_trips.to_string()),
             ("lockstep_timeouts", stats.lockstep_timeouts.to_string()),
             ("publish_failures", stats.publish_failures.to_string()),
         ];
-        let report = Report { node: &self.fqn, stamp: self.stamp(epoch_ns, tick, step_ns), fault, values, warn };
+        let report = Report {
+            node: &self.fqn,
+            stamp: self.stamp(epoch_ns, tick, step_ns),
+            fault,
+            values,
+            warn,
+        };
         let _ = self.pubs.diagnostics.publish(report.to_msg());
         *last = (Instant::now(), tick);
     }
 }
-

@@ -22,12 +22,15 @@ pub type Rebuild = Box<dyn Fn(&Value) -> Result<Environment, String> + Send>;
 /// scenario's timeline applies its events here.
 pub type BeforeStep = Box<dyn FnMut(&mut Simulator, f64) + Send>;
 
+/// Called after a reset (the timeline rewinds here).
+pub type OnReset = Box<dyn FnMut(&mut Simulator) + Send>;
+
 pub struct ScenarioHost {
     sim: Simulator,
     environment: Value,
     rebuild: Rebuild,
     before_step: Option<BeforeStep>,
-    on_reset: Option<Box<dyn FnMut(&mut Simulator) + Send>>,
+    on_reset: Option<OnReset>,
 }
 
 impl ScenarioHost {
@@ -41,7 +44,7 @@ impl ScenarioHost {
         }
     }
 
-    pub fn with_timeline(mut self, before_step: BeforeStep, on_reset: Box<dyn FnMut(&mut Simulator) + Send>) -> Self {
+    pub fn with_timeline(mut self, before_step: BeforeStep, on_reset: OnReset) -> Self {
         self.before_step = Some(before_step);
         self.on_reset = Some(on_reset);
         self
@@ -76,10 +79,18 @@ pub fn param_to_yaml(p: &ParameterValue) -> Option<Value> {
         ParameterValue::Integer(i) => Value::Number((*i).into()),
         ParameterValue::Double(d) => Value::Number((*d).into()),
         ParameterValue::String(s) => Value::String(s.clone()),
-        ParameterValue::BooleanArray(v) => Value::Sequence(v.iter().map(|b| Value::Bool(*b)).collect()),
-        ParameterValue::IntegerArray(v) => Value::Sequence(v.iter().map(|i| Value::Number((*i).into())).collect()),
-        ParameterValue::DoubleArray(v) => Value::Sequence(v.iter().map(|d| Value::Number((*d).into())).collect()),
-        ParameterValue::StringArray(v) => Value::Sequence(v.iter().map(|s| Value::String(s.clone())).collect()),
+        ParameterValue::BooleanArray(v) => {
+            Value::Sequence(v.iter().map(|b| Value::Bool(*b)).collect())
+        }
+        ParameterValue::IntegerArray(v) => {
+            Value::Sequence(v.iter().map(|i| Value::Number((*i).into())).collect())
+        }
+        ParameterValue::DoubleArray(v) => {
+            Value::Sequence(v.iter().map(|d| Value::Number((*d).into())).collect())
+        }
+        ParameterValue::StringArray(v) => {
+            Value::Sequence(v.iter().map(|s| Value::String(s.clone())).collect())
+        }
         _ => return None,
     })
 }
@@ -96,7 +107,10 @@ pub fn set_path(root: &mut Value, path: &str, value: Value) -> Result<(), String
             *node = Value::Mapping(Default::default());
         }
         let Value::Mapping(m) = node else {
-            return Err(format!("'{}' is a value, not a section", parts[..i].join(".")));
+            return Err(format!(
+                "'{}' is a value, not a section",
+                parts[..i].join(".")
+            ));
         };
         let key = Value::String(part.to_string());
         if i + 1 == parts.len() {
@@ -165,7 +179,8 @@ impl SimHost for ScenarioHost {
                 "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
             ));
         };
-        let v = param_to_yaml(value).ok_or_else(|| format!("{name}: unsupported parameter type"))?;
+        let v =
+            param_to_yaml(value).ok_or_else(|| format!("{name}: unsupported parameter type"))?;
         let mut tree = self.environment.clone();
         set_path(&mut tree, path, v)?;
         let env = (self.rebuild)(&tree)?;
@@ -181,15 +196,27 @@ mod tests {
 
     #[test]
     fn yaml_tree_leaves_and_edits() {
-        let mut v: Value = serde_yaml::from_str("wind:\n  speed_mps: 5.0\n  direction_from_deg: 90\ncurrent: {speed_mps: 0.3}\n").unwrap();
+        let mut v: Value = serde_yaml::from_str(
+            "wind:\n  speed_mps: 5.0\n  direction_from_deg: 90\ncurrent: {speed_mps: 0.3}\n",
+        )
+        .unwrap();
         let mut l = Vec::new();
         leaves("environment", &v, &mut l);
         assert_eq!(
             l,
             vec![
-                ("environment.wind.speed_mps".into(), ParameterValue::Double(5.0)),
-                ("environment.wind.direction_from_deg".into(), ParameterValue::Integer(90)),
-                ("environment.current.speed_mps".into(), ParameterValue::Double(0.3)),
+                (
+                    "environment.wind.speed_mps".into(),
+                    ParameterValue::Double(5.0)
+                ),
+                (
+                    "environment.wind.direction_from_deg".into(),
+                    ParameterValue::Integer(90)
+                ),
+                (
+                    "environment.current.speed_mps".into(),
+                    ParameterValue::Double(0.3)
+                ),
             ]
         );
         set_path(&mut v, "wind.speed_mps", Value::Number(7.into())).unwrap();

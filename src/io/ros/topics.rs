@@ -63,7 +63,11 @@ impl Names {
     }
 
     fn expand(&self, name: &str) -> String {
-        let base = if self.namespace == "/" { String::new() } else { self.namespace.clone() };
+        let base = if self.namespace == "/" {
+            String::new()
+        } else {
+            self.namespace.clone()
+        };
         if name == "~" {
             format!("{base}/{}", self.node_name)
         } else if let Some(rest) = name.strip_prefix("~/") {

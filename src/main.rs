@@ -16,12 +16,13 @@ ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --par
 fn main() {
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let code = match argv.first().map(String::as_str) {
-        Some("batch") => {
-            // Dispatches to `vessel_sim::io::batch::main(&argv[1..])` once the dynamics
-            // core's batch runner is merged (it is not on the `core` branch yet).
-            eprintln!("vessel-sim batch: the batch runner is not in this build");
-            2
-        }
+        Some("batch") => match vessel_sim::io::batch::main(&argv[1..]) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("vessel-sim batch: {e}");
+                2
+            }
+        },
         Some("-h") | Some("--help") | Some("help") => {
             println!("{USAGE}");
             0

@@ -102,7 +102,8 @@ def test_default_scenario_runs_with_no_arguments():
     domain = next_domain()
     node = start_node(None, domain=domain)
     try:
-        odom = node.peer.reader("/otter/odom", rt.Odometry)
+        # The embedded default has no `ros:` section: the root namespace.
+        odom = node.peer.reader("/odom", rt.Odometry)
         Peer.wait_matched(odom)
         got = Peer.take_until(odom, count=3)
         # Real time: the clock starts at the wall time of start-up.

@@ -85,7 +85,7 @@ def _quat_rotate(q, v):
 
 def test_state_topics_decode_and_agree_with_clock_and_each_other(sim):
     # Heading 90 deg (NED: bow East) so that the ENU conversion is visible.
-    text = scenario_yaml(mode="realtime", rate_hz=50) + "initial:\n  eta: [10, 20, 0, 0, 0, 90]\n  nu: [1, 0, 0, 0, 0, 0]\n"
+    text = scenario_yaml(mode="realtime", rate_hz=50) + "initial:\n  eta: {north_m: 10, east_m: 20, yaw_deg: 90}\n  nu: {u_mps: 1}\n"
     node = sim(text)
     p = node.peer
     readers = {t: p.reader(t[2:], c, qos=COLLECT_QOS) for t, c in PUBLISHED.items() if t != "rt/tf_static"}
@@ -155,7 +155,7 @@ def test_state_topics_decode_and_agree_with_clock_and_each_other(sim):
 
 
 def test_ned_frd_frames_when_the_scenario_asks(sim):
-    text = scenario_yaml(mode="realtime", rate_hz=50, ros_extra="frames: ned_frd") + "initial:\n  eta: [10, 20, 0, 0, 0, 90]\n"
+    text = scenario_yaml(mode="realtime", rate_hz=50, ros_extra="frames: ned_frd") + "initial:\n  eta: {north_m: 10, east_m: 20, yaw_deg: 90}\n"
     node = sim(text)
     r = node.peer.reader(f"{NS}/odom", rt.Odometry)
     Peer.wait_matched(r)

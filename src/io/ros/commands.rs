@@ -12,7 +12,11 @@ use crate::model::Vector6;
 
 #[derive(Debug)]
 pub struct Inbox {
+    /// The newest ROS command per input (tau in BODY FRD, speeds, azimuth angles).
     pub commands: Commands,
+    /// Which thrusters' speed / angle ROS has commanded: those override the scenario's.
+    pub speed_set: Vec<bool>,
+    pub angle_set: Vec<bool>,
     /// Simulation time (ns since the run's start) of the newest valid command.
     pub last_rx_ns: Option<i64>,
     /// Newest stamp (ns, the /clock's time base) carried by a stamped command:
@@ -41,6 +45,8 @@ impl Shared {
                         thruster_speed: vec![0.0; n_thrusters],
                         thruster_angle_rad: vec![0.0; n_thrusters],
                     },
+                    speed_set: vec![false; n_thrusters],
+                    angle_set: vec![false; n_thrusters],
                     last_rx_ns: None,
                     answered_ns: i64::MIN,
                     received: 0,
@@ -55,14 +61,14 @@ impl Shared {
 
     /// Apply `f` to the inbox if `valid`, else count a drop. `stamp_ns`: the command answers
     /// the tick with that stamp (lockstep).
-    pub fn offer(&self, valid: bool, stamp_ns: Option<i64>, f: impl FnOnce(&mut Commands)) {
+    pub fn offer(&self, valid: bool, stamp_ns: Option<i64>, f: impl FnOnce(&mut Inbox)) {
         let (lock, cv) = &*self.inbox;
         let mut g = lock.lock().unwrap();
         if !valid {
             g.dropped += 1;
             return;
         }
-        f(&mut g.commands);
+        f(&mut g);
         g.received += 1;
         g.last_rx_ns = Some(self.sim_now_ns.load(Ordering::Acquire));
         if let Some(s) = stamp_ns {
@@ -127,8 +133,8 @@ mod tests {
     #[test]
     fn invalid_commands_are_counted_not_applied() {
         let s = Shared::new(2);
-        s.offer(false, None, |c| c.tau_body[0] = f64::NAN);
-        s.offer(true, Some(5), |c| c.tau_body[0] = 3.0);
+        s.offer(false, None, |c| c.commands.tau_body[0] = f64::NAN);
+        s.offer(true, Some(5), |c| c.commands.tau_body[0] = 3.0);
         let g = s.inbox.0.lock().unwrap();
         assert_eq!(
             (g.dropped, g.received, g.commands.tau_body[0], g.answered_ns),

@@ -1,6 +1,6 @@
 //! The seam between the ROS loop and the simulation it drives: the loop needs to step,
 //! read the state and loads, reset, and change environment fields by dotted name.
-//! `sim_host::ScenarioHost` implements it over the library's `Simulator`.
+//! `sim_host::ScenarioHost` implements it over the library's `Scenario` and `Simulator`.
 
 use ros2_client::ParameterValue;
 
@@ -23,8 +23,16 @@ pub struct ThrusterInfo {
 pub trait SimHost: Send {
     /// Fixed step, s.
     fn step_s(&self) -> f64;
-    /// Advance one step with `commands` held over it (timeline events included).
-    fn step(&mut self, commands: &Commands) -> Result<(), SimError>;
+    /// Advance one loop tick with the ROS `commands` held over it. The scenario's own
+    /// commands and timeline apply underneath: ROS tau adds to the scenario's tau (timeline
+    /// wrenches are disturbances), and a thruster's ROS speed/angle replaces the scenario's
+    /// once `speed_set[i]` / `angle_set[i]` (ROS has commanded it).
+    fn step(
+        &mut self,
+        commands: &Commands,
+        speed_set: &[bool],
+        angle_set: &[bool],
+    ) -> Result<(), SimError>;
     fn state(&self) -> &State;
     fn output(&self) -> &StepOutput;
     /// Back to the initial state (the clock keeps running).

@@ -356,7 +356,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                             let (valid, stamp, apply): (
                                 bool,
                                 Option<i64>,
-                                Box<dyn FnOnce(&mut crate::model::simulator::Commands) + Send>,
+                                Box<dyn FnOnce(&mut super::commands::Inbox) + Send>,
                             ) = $body;
                             shared.offer(valid, stamp, apply);
                         }
@@ -369,14 +369,18 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     }
     subscribe!(Wrench, "cmd_wrench", |m| {
         let tau = frames.tau_in(&m.force, &m.torque);
-        (m.is_finite(), None, Box::new(move |c| c.tau_body = tau))
+        (
+            m.is_finite(),
+            None,
+            Box::new(move |c| c.commands.tau_body = tau),
+        )
     });
     subscribe!(WrenchStamped, "cmd_wrench_stamped", |m| {
         let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
         (
             m.wrench.is_finite(),
             Some(m.header.stamp.to_nanos()),
-            Box::new(move |c| c.tau_body = tau),
+            Box::new(move |c| c.commands.tau_body = tau),
         )
     });
     let az_for_array = azimuth_idx.clone();
@@ -395,10 +399,12 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             valid,
             stamp,
             Box::new(move |c| {
-                c.thruster_speed.copy_from_slice(&data[..n]);
+                c.commands.thruster_speed.copy_from_slice(&data[..n]);
+                c.speed_set.iter_mut().for_each(|s| *s = true);
                 for (j, &i) in az.iter().enumerate() {
                     if let Some(a) = data.get(n + j) {
-                        c.thruster_angle_rad[i] = frames.azimuth_in(*a);
+                        c.commands.thruster_angle_rad[i] = frames.azimuth_in(*a);
+                        c.angle_set[i] = true;
                     }
                 }
             }),
@@ -410,7 +416,10 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             (
                 v.is_finite(),
                 None,
-                Box::new(move |c| c.thruster_speed[i] = v),
+                Box::new(move |c| {
+                    c.commands.thruster_speed[i] = v;
+                    c.speed_set[i] = true;
+                }),
             )
         });
         if t.azimuth {
@@ -419,7 +428,10 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                 (
                     v.is_finite(),
                     None,
-                    Box::new(move |c| c.thruster_angle_rad[i] = v),
+                    Box::new(move |c| {
+                        c.commands.thruster_angle_rad[i] = v;
+                        c.angle_set[i] = true;
+                    }),
                 )
             });
         }
@@ -1026,19 +1038,21 @@ impl Loop {
                     stats.watchdog_trips += 1;
                     *watchdog_tripped = true;
                 }
+                // Every thruster stops (the scenario's held speeds too) and tau is zero.
                 let mut c = g.commands.clone();
                 c.tau_body.fill(0.0);
                 c.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
-                c
+                let all = vec![true; c.thruster_speed.len()];
+                (c, all, g.angle_set.clone())
             } else {
                 if *watchdog_tripped && g.last_rx_ns.is_some() {
                     info!("commands resumed");
                 }
                 *watchdog_tripped = false;
-                g.commands.clone()
+                (g.commands.clone(), g.speed_set.clone(), g.angle_set.clone())
             }
         };
-        if let Err(e) = self.host.step(&commands) {
+        if let Err(e) = self.host.step(&commands.0, &commands.1, &commands.2) {
             error!("simulation fault, paused: {e}");
             *fault = Some(e.to_string());
             return;
@@ -1073,6 +1087,8 @@ impl Loop {
                     let mut g = self.shared.inbox.0.lock().unwrap();
                     g.commands.tau_body.fill(0.0);
                     g.commands.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
+                    g.speed_set.iter_mut().for_each(|s| *s = false);
+                    g.angle_set.iter_mut().for_each(|s| *s = false);
                     g.last_rx_ns = None;
                 }
                 let _ = reply.send(r);

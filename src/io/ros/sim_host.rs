@@ -1,53 +1,59 @@
-//! `SimHost` over the library's `Simulator`: stepping, reset, thruster list, and the
+//! `SimHost` over the library's `Scenario` and `Simulator`: stepping with the scenario's
+//! commands and timeline underneath the ROS commands, reset, thruster list, and the
 //! environment as ROS parameters.
 //!
 //! Parameters are the leaves of the scenario's `environment:` mapping, by dotted name
 //! (`environment.wind.speed_mps`). Setting one edits that YAML tree, re-parses and
-//! re-validates it exactly like the file (`rebuild`), and swaps the new environment
-//! into the simulator; a rejected value leaves everything as it was.
+//! re-validates it exactly like the file (`Scenario::build_environment`), and swaps the
+//! new environment into the simulator; a rejected value leaves everything as it was.
 
 use ros2_client::ParameterValue;
 use serde_yaml::Value;
 
 use super::host::{SimHost, ThrusterInfo};
-use crate::model::environment::Environment;
+use crate::config::environment::EnvironmentConfig;
+use crate::config::error::parse_value;
+use crate::config::scenario::Scenario;
+use crate::io::timeline::Timeline;
 use crate::model::simulator::{Commands, SimError, Simulator, State, StepOutput};
 use crate::model::thrusters::Orientation;
 use crate::model::Vector3;
 
-/// Builds a validated environment from the `environment:` YAML tree, or says why not.
-pub type Rebuild = Box<dyn Fn(&Value) -> Result<Environment, String> + Send>;
-
-/// Called before each step with the simulator and the time the step starts (s): the
-/// scenario's timeline applies its events here.
-pub type BeforeStep = Box<dyn FnMut(&mut Simulator, f64) + Send>;
-
-/// Called after a reset (the timeline rewinds here).
-pub type OnReset = Box<dyn FnMut(&mut Simulator) + Send>;
-
 pub struct ScenarioHost {
+    scenario: Scenario,
     sim: Simulator,
+    timeline: Timeline,
+    /// The scenario's held commands as its timeline changes them.
+    scenario_commands: Commands,
+    /// What is handed to the simulator (scenario underneath, ROS on top); no allocation per tick.
+    effective: Commands,
+    /// The `environment:` mapping as YAML, the source of the environment parameters.
     environment: Value,
-    rebuild: Rebuild,
-    before_step: Option<BeforeStep>,
-    on_reset: Option<OnReset>,
+    /// Simulation time of the last reset: the timeline runs from there.
+    timeline_origin_s: f64,
+    substeps: u32,
 }
 
 impl ScenarioHost {
-    pub fn new(sim: Simulator, environment: Value, rebuild: Rebuild) -> Self {
-        Self {
+    pub fn new(scenario: Scenario) -> Result<Self, crate::config::ConfigError> {
+        let sim = scenario.build_simulator()?;
+        let timeline = Timeline::new(&scenario);
+        let scenario_commands = scenario.initial_commands();
+        let doc: Value = serde_yaml::from_str(&scenario.text).unwrap_or(Value::Null);
+        let environment = match doc.get("environment") {
+            Some(v) if !v.is_null() => v.clone(),
+            _ => Value::Mapping(Default::default()),
+        };
+        Ok(Self {
+            effective: scenario_commands.clone(),
+            substeps: scenario.substeps().max(1),
+            scenario,
             sim,
+            timeline,
+            scenario_commands,
             environment,
-            rebuild,
-            before_step: None,
-            on_reset: None,
-        }
-    }
-
-    pub fn with_timeline(mut self, before_step: BeforeStep, on_reset: OnReset) -> Self {
-        self.before_step = Some(before_step);
-        self.on_reset = Some(on_reset);
-        self
+            timeline_origin_s: 0.0,
+        })
     }
 
     pub fn simulator(&self) -> &Simulator {
@@ -124,15 +130,42 @@ pub fn set_path(root: &mut Value, path: &str, value: Value) -> Result<(), String
 
 impl SimHost for ScenarioHost {
     fn step_s(&self) -> f64 {
-        self.sim.step_s()
+        self.sim.step_s() * self.substeps as f64
     }
 
-    fn step(&mut self, commands: &Commands) -> Result<(), SimError> {
-        if let Some(f) = self.before_step.as_mut() {
-            let t = self.sim.time_s();
-            f(&mut self.sim, t);
+    fn step(
+        &mut self,
+        commands: &Commands,
+        speed_set: &[bool],
+        angle_set: &[bool],
+    ) -> Result<(), SimError> {
+        for _ in 0..self.substeps {
+            let t = self.sim.time_s() - self.timeline_origin_s;
+            if let Err(e) = self.timeline.apply(
+                t,
+                &mut self.scenario_commands,
+                &mut self.sim,
+                &self.scenario,
+            ) {
+                log::error!("timeline: {e}");
+            }
+            let (sc, eff) = (&self.scenario_commands, &mut self.effective);
+            eff.tau_body = sc.tau_body + commands.tau_body;
+            for i in 0..eff.thruster_speed.len() {
+                eff.thruster_speed[i] = if speed_set[i] {
+                    commands.thruster_speed[i]
+                } else {
+                    sc.thruster_speed[i]
+                };
+                eff.thruster_angle_rad[i] = if angle_set[i] {
+                    commands.thruster_angle_rad[i]
+                } else {
+                    sc.thruster_angle_rad[i]
+                };
+            }
+            self.sim.step(&self.effective)?;
         }
-        self.sim.step(commands).map(|_| ())
+        Ok(())
     }
 
     fn state(&self) -> &State {
@@ -144,10 +177,27 @@ impl SimHost for ScenarioHost {
     }
 
     fn reset(&mut self) -> Result<(), String> {
+        // The scenario starts over from its initial state, its commands and its timeline;
+        // the clock keeps running (reset_state keeps the time).
         self.sim.reset_state();
-        if let Some(f) = self.on_reset.as_mut() {
-            f(&mut self.sim);
+        for i in 0..self.sim.thrusters().len() {
+            self.sim.set_thruster_failed(i, false);
         }
+        let env = self
+            .scenario
+            .build_environment(&self.scenario.environment)
+            .map_err(|e| e.to_string())?;
+        self.sim.replace_environment(env);
+        self.environment = {
+            let doc: Value = serde_yaml::from_str(&self.scenario.text).unwrap_or(Value::Null);
+            doc.get("environment")
+                .filter(|v| !v.is_null())
+                .cloned()
+                .unwrap_or(Value::Mapping(Default::default()))
+        };
+        self.timeline.restart();
+        self.scenario_commands = self.scenario.initial_commands();
+        self.timeline_origin_s = self.sim.time_s();
         Ok(())
     }
 
@@ -183,7 +233,14 @@ impl SimHost for ScenarioHost {
             param_to_yaml(value).ok_or_else(|| format!("{name}: unsupported parameter type"))?;
         let mut tree = self.environment.clone();
         set_path(&mut tree, path, v)?;
-        let env = (self.rebuild)(&tree)?;
+        // Validated exactly as the file's `environment:` section is.
+        let origin = format!("<ros parameter {name}>");
+        let cfg: EnvironmentConfig =
+            parse_value(tree.clone(), &origin, "", "environment").map_err(|e| e.to_string())?;
+        let env = self
+            .scenario
+            .build_environment(&cfg)
+            .map_err(|e| e.to_string())?;
         self.environment = tree;
         self.sim.replace_environment(env);
         Ok(())

@@ -2,17 +2,15 @@
 //! commands and timeline underneath the ROS commands, reset, thruster list, and the
 //! environment as ROS parameters.
 //!
-//! Parameters are the leaves of the scenario's `environment:` mapping, by dotted name
-//! (`environment.wind.speed_mps`). Setting one edits that YAML tree, re-parses and
-//! re-validates it exactly like the file (`Scenario::build_environment`), and swaps the
-//! new environment into the simulator; a rejected value leaves everything as it was.
+//! Parameters are the environment's fields by dotted name (`environment.wind.speed_mps`,
+//! `config::environment::EnvironmentConfig::{parameters, set_parameter}`). A change is
+//! validated like the file, rebuilt (`Scenario::build_environment`) and swapped into the
+//! simulator; a rejected value leaves everything as it was.
 
 use ros2_client::ParameterValue;
-use serde_yaml::Value;
 
 use super::host::{SimHost, ThrusterInfo};
-use crate::config::environment::EnvironmentConfig;
-use crate::config::error::parse_value;
+use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
 use crate::io::timeline::Timeline;
 use crate::model::simulator::{Commands, SimError, Simulator, State, StepOutput};
@@ -27,8 +25,8 @@ pub struct ScenarioHost {
     scenario_commands: Commands,
     /// What is handed to the simulator (scenario underneath, ROS on top); no allocation per tick.
     effective: Commands,
-    /// The `environment:` mapping as YAML, the source of the environment parameters.
-    environment: Value,
+    /// The environment now in force (the scenario's, changed by ROS parameters).
+    environment: EnvironmentConfig,
     /// Simulation time of the last reset: the timeline runs from there.
     timeline_origin_s: f64,
     substeps: u32,
@@ -39,11 +37,7 @@ impl ScenarioHost {
         let sim = scenario.build_simulator()?;
         let timeline = Timeline::new(&scenario);
         let scenario_commands = scenario.initial_commands();
-        let doc: Value = serde_yaml::from_str(&scenario.text).unwrap_or(Value::Null);
-        let environment = match doc.get("environment") {
-            Some(v) if !v.is_null() => v.clone(),
-            _ => Value::Mapping(Default::default()),
-        };
+        let environment = scenario.environment.clone();
         Ok(Self {
             effective: scenario_commands.clone(),
             substeps: scenario.substeps().max(1),
@@ -59,73 +53,6 @@ impl ScenarioHost {
     pub fn simulator(&self) -> &Simulator {
         &self.sim
     }
-}
-
-/// The leaves of a YAML mapping by dotted name (sequences are leaves: ROS arrays).
-pub fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, ParameterValue)>) {
-    match v {
-        Value::Mapping(m) => {
-            for (k, child) in m {
-                if let Some(k) = k.as_str() {
-                    leaves(&format!("{prefix}.{k}"), child, out);
-                }
-            }
-        }
-        other => {
-            if let Some(p) = super::args::value_to_param(other) {
-                out.push((prefix.to_string(), p));
-            }
-        }
-    }
-}
-
-pub fn param_to_yaml(p: &ParameterValue) -> Option<Value> {
-    Some(match p {
-        ParameterValue::Boolean(b) => Value::Bool(*b),
-        ParameterValue::Integer(i) => Value::Number((*i).into()),
-        ParameterValue::Double(d) => Value::Number((*d).into()),
-        ParameterValue::String(s) => Value::String(s.clone()),
-        ParameterValue::BooleanArray(v) => {
-            Value::Sequence(v.iter().map(|b| Value::Bool(*b)).collect())
-        }
-        ParameterValue::IntegerArray(v) => {
-            Value::Sequence(v.iter().map(|i| Value::Number((*i).into())).collect())
-        }
-        ParameterValue::DoubleArray(v) => {
-            Value::Sequence(v.iter().map(|d| Value::Number((*d).into())).collect())
-        }
-        ParameterValue::StringArray(v) => {
-            Value::Sequence(v.iter().map(|s| Value::String(s.clone())).collect())
-        }
-        _ => return None,
-    })
-}
-
-/// Set `path` (dotted, without the root) in a YAML tree, creating mappings on the way.
-pub fn set_path(root: &mut Value, path: &str, value: Value) -> Result<(), String> {
-    let mut node = root;
-    let parts: Vec<&str> = path.split('.').collect();
-    for (i, part) in parts.iter().enumerate() {
-        if part.is_empty() {
-            return Err(format!("'{path}': empty name part"));
-        }
-        if node.is_null() {
-            *node = Value::Mapping(Default::default());
-        }
-        let Value::Mapping(m) = node else {
-            return Err(format!(
-                "'{}' is a value, not a section",
-                parts[..i].join(".")
-            ));
-        };
-        let key = Value::String(part.to_string());
-        if i + 1 == parts.len() {
-            m.insert(key, value);
-            return Ok(());
-        }
-        node = m.entry(key).or_insert(Value::Null);
-    }
-    unreachable!()
 }
 
 impl SimHost for ScenarioHost {
@@ -188,13 +115,7 @@ impl SimHost for ScenarioHost {
             .build_environment(&self.scenario.environment)
             .map_err(|e| e.to_string())?;
         self.sim.replace_environment(env);
-        self.environment = {
-            let doc: Value = serde_yaml::from_str(&self.scenario.text).unwrap_or(Value::Null);
-            doc.get("environment")
-                .filter(|v| !v.is_null())
-                .cloned()
-                .unwrap_or(Value::Mapping(Default::default()))
-        };
+        self.environment = self.scenario.environment.clone();
         self.timeline.restart();
         self.scenario_commands = self.scenario.initial_commands();
         self.timeline_origin_s = self.sim.time_s();
@@ -218,68 +139,49 @@ impl SimHost for ScenarioHost {
     }
 
     fn parameters(&self) -> Vec<(String, ParameterValue)> {
-        let mut out = Vec::new();
-        leaves("environment", &self.environment, &mut out);
-        out
+        self.environment
+            .parameters()
+            .into_iter()
+            .map(|(k, v)| (k, to_ros(v)))
+            .collect()
     }
 
     fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
-        let Some(path) = name.strip_prefix("environment.") else {
+        if !name.starts_with("environment.") {
             return Err(format!(
                 "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
             ));
-        };
-        let v =
-            param_to_yaml(value).ok_or_else(|| format!("{name}: unsupported parameter type"))?;
-        let mut tree = self.environment.clone();
-        set_path(&mut tree, path, v)?;
-        // Validated exactly as the file's `environment:` section is.
-        let origin = format!("<ros parameter {name}>");
-        let cfg: EnvironmentConfig =
-            parse_value(tree.clone(), &origin, "", "environment").map_err(|e| e.to_string())?;
+        }
+        let v = from_ros(value)
+            .ok_or_else(|| format!("{name}: expected a bool, integer, double or string"))?;
+        // Validated as a whole, exactly as the file's `environment:` section is.
+        let mut cfg = self.environment.clone();
+        cfg.set_parameter(name, v)?;
         let env = self
             .scenario
             .build_environment(&cfg)
-            .map_err(|e| e.to_string())?;
-        self.environment = tree;
+            .map_err(|e| format!("{}: {}", e.key_path, e.message))?;
+        self.environment = cfg;
         self.sim.replace_environment(env);
         Ok(())
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn yaml_tree_leaves_and_edits() {
-        let mut v: Value = serde_yaml::from_str(
-            "wind:\n  speed_mps: 5.0\n  direction_from_deg: 90\ncurrent: {speed_mps: 0.3}\n",
-        )
-        .unwrap();
-        let mut l = Vec::new();
-        leaves("environment", &v, &mut l);
-        assert_eq!(
-            l,
-            vec![
-                (
-                    "environment.wind.speed_mps".into(),
-                    ParameterValue::Double(5.0)
-                ),
-                (
-                    "environment.wind.direction_from_deg".into(),
-                    ParameterValue::Integer(90)
-                ),
-                (
-                    "environment.current.speed_mps".into(),
-                    ParameterValue::Double(0.3)
-                ),
-            ]
-        );
-        set_path(&mut v, "wind.speed_mps", Value::Number(7.into())).unwrap();
-        set_path(&mut v, "waves.hs_m", Value::Number(1.into())).unwrap();
-        assert_eq!(v["wind"]["speed_mps"].as_i64(), Some(7));
-        assert_eq!(v["waves"]["hs_m"].as_i64(), Some(1));
-        assert!(set_path(&mut v, "wind.speed_mps.x", Value::Null).is_err());
+fn to_ros(v: EnvParam) -> ParameterValue {
+    match v {
+        EnvParam::Float(x) => ParameterValue::Double(x),
+        EnvParam::Integer(i) => ParameterValue::Integer(i),
+        EnvParam::Bool(b) => ParameterValue::Boolean(b),
+        EnvParam::String(s) => ParameterValue::String(s),
     }
+}
+
+fn from_ros(v: &ParameterValue) -> Option<EnvParam> {
+    Some(match v {
+        ParameterValue::Double(x) => EnvParam::Float(*x),
+        ParameterValue::Integer(i) => EnvParam::Integer(*i),
+        ParameterValue::Boolean(b) => EnvParam::Bool(*b),
+        ParameterValue::String(s) => EnvParam::String(s.clone()),
+        _ => return None,
+    })
 }

@@ -1,0 +1,83 @@
+"""The environment as ROS 2 parameters: listed, read, changed while running (validated
+like the file), announced on /parameter_events, and visible on the environment topics."""
+
+import math
+import time
+
+import ros_types as rt
+from conftest import COLLECT_QOS, Peer, scenario_yaml
+
+NS = "/otter"
+SRV = f"{NS}/vessel_sim"
+ENV = """wind: {speed_mps: 5.0, direction_from_deg: 45}
+current: {speed_mps: 0.3, direction_to_deg: 90}
+waves: {spectrum: jonswap, hs_m: 0.5, tp_s: 4.0, direction_from_deg: 0}"""
+
+
+def _double(x):
+    return rt.ParameterValue(type=rt.PARAMETER_DOUBLE, double_value=x)
+
+
+def _wind_enu(speed, from_deg):
+    # The air moves toward from + 180 deg: NED (N, E) = -V (cos, sin); ENU = (E, N).
+    f = math.radians(from_deg)
+    return -speed * math.sin(f), -speed * math.cos(f)
+
+
+def test_environment_parameters_change_the_running_sea(sim):
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, environment=ENV))
+    p = node.peer
+    wind = p.reader(f"{NS}/environment/wind", rt.Vector3Stamped, qos=COLLECT_QOS)
+    current = p.reader(f"{NS}/environment/current", rt.Vector3Stamped, qos=COLLECT_QOS)
+    elevation = p.reader(f"{NS}/environment/wave_elevation", rt.PointStamped, qos=COLLECT_QOS)
+    waves = p.reader(f"{NS}/wrench/waves", rt.WrenchStamped, qos=COLLECT_QOS)
+    events = p.reader("/parameter_events", rt.ParameterEvent, qos=COLLECT_QOS)
+    for r in (wind, current, elevation, waves, events):
+        Peer.wait_matched(r)
+
+    w = Peer.latest(wind).vector
+    ex, ey = _wind_enu(5.0, 45.0)
+    assert abs(w.x - ex) < 1e-9 and abs(w.y - ey) < 1e-9 and w.z == 0.0
+    c = Peer.latest(current).vector
+    assert abs(c.x - 0.3) < 1e-9 and abs(c.y) < 1e-9, "current toward East: ENU +x"
+    got = Peer.collect({"e": elevation, "w": waves}, 1.0)
+    zs = [m.point.z for m in got["e"]]
+    assert max(zs) - min(zs) > 0.01, "the sea surface moves at the craft"
+    # (Wave loads need the vessel's RAO tables; the Otter's file has none yet.)
+    assert got["w"], "wrench/waves is published"
+
+    ls = p.service_client(f"{SRV}/list_parameters", rt.ListParametersRequest, rt.ListParametersResponse)
+    names = p.call(ls, rt.ListParametersRequest()).result.names
+    assert {"use_sim_time", "environment.wind.speed_mps", "environment.current.speed_mps", "environment.waves.hs_m"} <= set(names)
+    get = p.service_client(f"{SRV}/get_parameters", rt.GetParametersRequest, rt.GetParametersResponse)
+    v = p.call(get, rt.GetParametersRequest(names=["environment.wind.speed_mps"])).values[0]
+    assert v.type == rt.PARAMETER_DOUBLE and v.double_value == 5.0
+
+    st = p.service_client(f"{SRV}/set_parameters", rt.SetParametersRequest, rt.SetParametersResponse)
+    r = p.call(st, rt.SetParametersRequest(parameters=[
+        rt.Parameter(name="environment.wind.speed_mps", value=_double(8.0)),
+        rt.Parameter(name="environment.wind.direction_from_deg", value=rt.ParameterValue(type=rt.PARAMETER_INTEGER, integer_value=270)),
+    ]))
+    assert [x.successful for x in r.results] == [True, True], r
+    time.sleep(0.2)
+    w = Peer.latest(wind).vector
+    ex, ey = _wind_enu(8.0, 270.0)
+    assert abs(w.x - ex) < 1e-9 and abs(w.y - ey) < 1e-9, "west wind blows toward East"
+    ev = Peer.take_until(events, lambda e: e.node == SRV, timeout=3)[0]
+    changed = {x.name: x.value for x in ev.changed_parameters}
+    assert changed["environment.wind.speed_mps"].double_value == 8.0
+
+    r = p.call(st, rt.SetParametersRequest(parameters=[rt.Parameter(name="environment.wind.speed_mps", value=_double(-3.0))]))
+    assert not r.results[0].successful and "speed_mps" in r.results[0].reason, r.results[0].reason
+    time.sleep(0.2)
+    assert abs(Peer.latest(wind).vector.x - ex) < 1e-9, "a rejected value changes nothing"
+    v = p.call(get, rt.GetParametersRequest(names=["environment.wind.speed_mps"])).values[0]
+    assert v.double_value == 8.0
+
+
+def test_parameter_overrides_on_the_command_line(sim):
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, environment=ENV),
+               ros_args=["-p", "environment.current.speed_mps:=0.7"])
+    cur = node.peer.reader(f"{NS}/environment/current", rt.Vector3Stamped, qos=COLLECT_QOS)
+    Peer.wait_matched(cur)
+    assert abs(Peer.latest(cur).vector.x - 0.7) < 1e-9

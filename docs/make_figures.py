@@ -74,7 +74,7 @@ def run(kind):
         e = r.extra[r.t >= 45.0, 0]
         print(f"otter: RMS heading error after 45 s {math.degrees(math.sqrt((e ** 2).mean())):.2f} deg, "
               f"{r.speed_up:.0f}x real time")
-        args = ["--heading-setpoint-deg", "60", "--speed-setpoint-mps", "1.5", "--namespace", "otter",
+        args = ["--heading-setpoint-deg", "60", "--speed-setpoint-mps", "1.5", "--namespace", "otter", "--thruster-names", "port", "starboard",
                 "--title", "Otter autopilot, Hs 1.25 m, 8 m/s wind, 0.4 m/s current:"]
     else:
         r = ls.supply_dp_loop(sim, max_speed_up=40.0)

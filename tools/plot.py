@@ -26,16 +26,22 @@ from pathlib import Path
 import numpy as np
 
 LOADS = ("wind", "waves", "drift", "current")
+WRENCHES = LOADS + ("thrust",)  # wrench/thrust: what the thrusters and tau delivered
 
 
 # ---------------------------------------------------------------- loading
 
-def load(path: Path, namespace: str | None = None, distro: str = "jazzy") -> dict[str, np.ndarray]:
-    """A run as columns named like the batch CSV (t, N, E, psi, u, v, r, <load>_X ... )."""
+def load(path: Path, namespace: str | None = None, distro: str = "jazzy", thruster_names=()) -> dict[str, np.ndarray]:
+    """A run as columns named like the batch CSV (t, N, E, psi, u, v, r, <load>_X ... ).
+    `thruster_names` name the elements of a `thrusters/cmd` array (vessel file order)."""
     path = Path(path)
     if path.suffix == ".csv":
         return load_csv(path)
-    return load_bag(path, namespace, distro)
+    run = load_bag(path, namespace, distro)
+    for i, name in enumerate(thruster_names):
+        if f"cmd_{i}" in run:
+            run[f"cmd_{name}"], run[f"cmd_{name}_t"] = run.pop(f"cmd_{i}"), run.pop(f"cmd_{i}_t")
+    return run
 
 
 def load_csv(path: Path) -> dict[str, np.ndarray]:
@@ -57,7 +63,7 @@ def load_bag(path: Path, namespace: str | None = None, distro: str = "jazzy") ->
 
     store = get_typestore({"jazzy": Stores.ROS2_JAZZY, "humble": Stores.ROS2_HUMBLE}[distro])
     ns = "" if not namespace else "/" + namespace.strip("/")
-    odom, loads, clock, cmds, arrays, wrench_cmd = [], {l: [] for l in LOADS}, [], {}, [], []
+    odom, loads, clock, cmds, arrays, wrench_cmd = [], {w: [] for w in WRENCHES}, [], {}, [], []
     with Reader(path) as reader:
         for conn, bag_ns, raw in reader.messages():
             topic = conn.topic
@@ -70,7 +76,7 @@ def load_bag(path: Path, namespace: str | None = None, distro: str = "jazzy") ->
             elif conn.msgtype == "nav_msgs/msg/Odometry" and rel.split("/")[-1] == "odom":
                 m = store.deserialize_cdr(raw, conn.msgtype)
                 odom.append(_odom_row(m))
-            elif conn.msgtype == "geometry_msgs/msg/WrenchStamped" and rel.split("/")[-1] in LOADS and "wrench" in rel:
+            elif conn.msgtype == "geometry_msgs/msg/WrenchStamped" and rel.split("/")[-1] in WRENCHES and "wrench" in rel:
                 m = store.deserialize_cdr(raw, conn.msgtype)
                 loads[rel.split("/")[-1]].append(_wrench_row(_stamp_s(m.header), m.wrench, m.header.frame_id))
             elif conn.msgtype == "std_msgs/msg/Float64" and rel.startswith("thrusters/") and rel.endswith("/cmd"):
@@ -245,16 +251,18 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
         axes[0].legend(loc="best")
     if "cmd_wrench_t" in run:
         tw = run["cmd_wrench_t"]
-        axes[1].plot(tw, run["cmd_wrench_X"], lw=0.9, label="X (N)")
-        axes[1].plot(tw, run["cmd_wrench_Y"], lw=0.9, label="Y (N)")
-        axes[1].plot(tw, run["cmd_wrench_N"] / 10.0, lw=0.9, label="N / 10 (N m)")
-        axes[1].legend(loc="best")
-    elif "thrust_X" in run:
-        axes[1].plot(t, run["thrust_X"], lw=0.9, label="X (N)")
-        axes[1].plot(t, run["thrust_Y"], lw=0.9, label="Y (N)")
-        axes[1].plot(t, run["thrust_N"], lw=0.9, label="N (N m)")
-        axes[1].legend(loc="best")
-    axes[1].set_ylabel("commanded tau, FRD")
+        axes[1].plot(*_gapped(tw, run["cmd_wrench_X"]), lw=0.9, label="cmd X (N)")
+        axes[1].plot(*_gapped(tw, run["cmd_wrench_Y"]), lw=0.9, label="cmd Y (N)")
+        axes[1].plot(*_gapped(tw, run["cmd_wrench_N"] / 10.0), lw=0.9, label="cmd N / 10 (N m)")
+    if "thrust_X" in run:
+        tt = run.get("thrust_t", t)
+        for dof, scale, color in (("X", 1.0, "tab:blue"), ("Y", 1.0, "tab:orange"), ("N", 0.1, "tab:green")):
+            unit = "N" if dof != "N" else "N m"
+            name = f"delivered {dof}" + (" / 10" if scale != 1.0 else "") + f" ({unit})"
+            axes[1].plot(*_gapped(tt, run[f"thrust_{dof}"] * scale), lw=0.8, ls="--", color=color, label=name)
+    if axes[1].lines:
+        axes[1].legend(loc="best", ncol=2, fontsize="small")
+    axes[1].set_ylabel("tau, body FRD")
     for ax in axes:
         ax.grid(True, alpha=0.4)
     axes[-1].set_xlabel("time (s)")
@@ -272,10 +280,12 @@ def main(argv=None) -> int:
     ap.add_argument("--heading-setpoint-deg", type=float)
     ap.add_argument("--speed-setpoint-mps", type=float)
     ap.add_argument("--position-setpoint", type=float, nargs=2, metavar=("NORTH_M", "EAST_M"))
+    ap.add_argument("--thruster-names", nargs="+", default=(), metavar="NAME",
+                    help="names of the thrusters/cmd array elements, vessel file order")
     ap.add_argument("--title", default="")
     ap.add_argument("--dpi", type=int, default=110)
     args = ap.parse_args(argv)
-    run = load(args.run, args.namespace, args.distro)
+    run = load(args.run, args.namespace, args.distro, args.thruster_names)
     figs = make_figures(run, args.heading_setpoint_deg, args.speed_setpoint_mps, args.position_setpoint, args.title)
     args.out.mkdir(parents=True, exist_ok=True)
     for name, fig in figs.items():

@@ -52,6 +52,8 @@ def write_bag(path, c, storage):
         odom = w.add_connection("/otter/odom", "nav_msgs/msg/Odometry", typestore=store)
         wind = w.add_connection("/otter/wrench/wind", "geometry_msgs/msg/WrenchStamped", typestore=store)
         left = w.add_connection("/otter/thrusters/left/cmd", "std_msgs/msg/Float64", typestore=store)
+        arr = w.add_connection("/otter/thrusters/cmd", "std_msgs/msg/Float64MultiArray", typestore=store)
+        Dim, Layout = M["std_msgs/msg/MultiArrayDimension"], M["std_msgs/msg/MultiArrayLayout"]
         for k, t in enumerate(c["t"]):
             stamp = Time(sec=int(t), nanosec=int(round((t - int(t)) * 1e9)))
             bag = WALL0_NS + k * 7_000_000  # 7 ms of wall time per tick
@@ -83,13 +85,18 @@ def write_bag(path, c, storage):
             w.write(wind, bag + 2000, store.serialize_cdr(ws, "geometry_msgs/msg/WrenchStamped"))
             # The controller answers tick k a little later (still before tick k+1's /clock).
             w.write(left, bag + 3_000_000, store.serialize_cdr(M["std_msgs/msg/Float64"](data=float(k)), "std_msgs/msg/Float64"))
+            a = M["std_msgs/msg/Float64MultiArray"](
+                layout=Layout(dim=[Dim(label=f"stamp={stamp.sec}.{stamp.nanosec:09d}", size=2, stride=2)], data_offset=0),
+                data=np.array([2.0 * k, -1.0 * k]),
+            )
+            w.write(arr, bag + 3_500_000, store.serialize_cdr(a, "std_msgs/msg/Float64MultiArray"))
 
 
 @pytest.mark.parametrize("storage", [StoragePlugin.MCAP, StoragePlugin.SQLITE3])
 def test_bag_is_read_back_in_ned_frd_on_the_sim_clock(tmp_path, storage):
     c = circle()
     write_bag(tmp_path / "bag", c, storage)
-    run = plot.load(tmp_path / "bag", namespace="otter")
+    run = plot.load(tmp_path / "bag", namespace="otter", thruster_names=("port", "starboard"))
     for key in ("t", "N", "E", "u", "v", "r"):
         assert run[key] == pytest.approx(c[key], abs=1e-9), key
     assert np.abs((run["psi"] - c["psi"] + math.pi) % (2 * math.pi) - math.pi).max() < 1e-9
@@ -98,6 +105,10 @@ def test_bag_is_read_back_in_ned_frd_on_the_sim_clock(tmp_path, storage):
     # Command k was received after tick k's /clock: it belongs to t_k.
     assert run["cmd_left"] == pytest.approx(np.arange(STEPS))
     assert run["cmd_left_t"] == pytest.approx(c["t"], abs=1e-9)
+    # The thruster array's elements take the names given, in order.
+    assert run["cmd_port"] == pytest.approx(2.0 * np.arange(STEPS))
+    assert run["cmd_starboard"] == pytest.approx(-np.arange(STEPS))
+    assert run["cmd_port_t"] == pytest.approx(c["t"], abs=1e-9)
 
 
 def test_csv_figures_put_north_up_and_the_setpoints_where_asked(tmp_path):

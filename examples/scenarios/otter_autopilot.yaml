@@ -9,7 +9,7 @@ simulation:
   real_time_factor: 1.0       # for mode faster_than_realtime
   seed: 7
   duration_s: 150
-  lockstep_timeout_s: 10.0   # generous: the first tick waits for the controller's discovery
+  lockstep_timeout_s: 2.0    # then it goes on (counted); tick 0 is re-offered until the first answer
 ros:
   namespace: /otter
   publish_rate_hz: 20        # the controller's rate: it answers every published tick

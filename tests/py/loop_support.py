@@ -273,7 +273,8 @@ def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, max_
     )
 
 
-def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, max_speed_up=None, **scenario_values) -> LoopResult:
+def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, max_speed_up=None, timeline: str = "",
+                   **scenario_values) -> LoopResult:
     """The supply vessel scenario in lockstep, driven by examples/supply_dp's control law over
     cyclonedds: odometry and `wrench/wind` of the same tick in, `cmd_wrench_stamped` out."""
     import marine_frames
@@ -308,7 +309,7 @@ def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, max_speed_up=None
             [out.position_error_m, *tau_wind],
         )
 
-    text = scenario("supply_dp", **scenario_values)
+    text = scenario("supply_dp", **scenario_values) + (f"timeline:\n{timeline}" if timeline else "")
     return run_closed_loop(
         lambda: sim(text, domain=peer.domain, peer=peer),
         "/supply",

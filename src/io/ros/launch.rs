@@ -1,0 +1,72 @@
+//! From a scenario file (or the embedded default) and the ROS arguments to a node ready
+//! to run: the simulator host, the node settings, and a summary for `check`.
+
+use std::path::Path;
+use std::time::Duration;
+
+use super::args::RosArgs;
+use super::node::{Mode, NodeSettings, Plan};
+use super::sim_host::ScenarioHost;
+use crate::config::scenario::{Mode as ScenarioMode, Scenario};
+use crate::config::ConfigError;
+
+/// A scenario read and validated, ready to run.
+pub struct Loaded {
+    pub host: ScenarioHost,
+    pub settings: NodeSettings,
+    pub summary: String,
+}
+
+/// Read `path` (or the embedded default), apply the ROS arguments, build everything.
+pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
+    let scenario = match path {
+        Some(p) => Scenario::from_file(p)?,
+        None => Scenario::embedded_default()?,
+    };
+    scenario.ros.validate(&scenario.origin, &scenario.text)?;
+    let sim = &scenario.simulation;
+    let mode = match sim.mode {
+        ScenarioMode::Realtime => Mode::Paced { factor: 1.0 },
+        ScenarioMode::FasterThanRealtime => Mode::Paced {
+            factor: sim.real_time_factor,
+        },
+        ScenarioMode::AsFastAsPossible => Mode::AsFastAsPossible,
+        ScenarioMode::Paused => Mode::Paused,
+        ScenarioMode::Lockstep => Mode::Lockstep {
+            timeout: Duration::from_secs_f64(sim.lockstep_timeout_s),
+        },
+    };
+    let settings = NodeSettings {
+        ros: scenario.ros.clone(),
+        args,
+        mode,
+        rate_hz: sim.rate_hz,
+        duration_s: sim.duration_s,
+    };
+    let plan = Plan::new(&settings)
+        .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;
+    let names = scenario.thruster_names();
+    let summary = format!(
+        "scenario {}\n  vessel: {} with {} thruster(s) [{}]\n  simulation: {:?} at {} Hz ({} substep(s)), seed {}, {}, {} timeline event(s)\n  {}",
+        scenario.origin,
+        scenario.vessel_name(),
+        names.len(),
+        names.join(", "),
+        sim.mode,
+        sim.rate_hz,
+        sim.substeps,
+        sim.seed,
+        match sim.duration_s {
+            Some(d) => format!("for {d} s"),
+            None => "until stopped".into(),
+        },
+        scenario.timeline.len(),
+        plan.describe()
+    );
+    let host = ScenarioHost::new(scenario)?;
+    Ok(Loaded {
+        host,
+        settings,
+        summary,
+    })
+}

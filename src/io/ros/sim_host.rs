@@ -1,0 +1,187 @@
+//! `SimHost` over the library's `Scenario` and `Simulator`: stepping with the scenario's
+//! commands and timeline underneath the ROS commands, reset, thruster list, and the
+//! environment as ROS parameters.
+//!
+//! Parameters are the environment's fields by dotted name (`environment.wind.speed_mps`,
+//! `config::environment::EnvironmentConfig::{parameters, set_parameter}`). A change is
+//! validated like the file, rebuilt (`Scenario::build_environment`) and swapped into the
+//! simulator; a rejected value leaves everything as it was.
+
+use ros2_client::ParameterValue;
+
+use super::host::{SimHost, ThrusterInfo};
+use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
+use crate::config::scenario::Scenario;
+use crate::io::timeline::Timeline;
+use crate::model::simulator::{Commands, SimError, Simulator, State, StepOutput};
+use crate::model::thrusters::Orientation;
+use crate::model::Vector3;
+
+pub struct ScenarioHost {
+    scenario: Scenario,
+    sim: Simulator,
+    timeline: Timeline,
+    /// The scenario's held commands as its timeline changes them.
+    scenario_commands: Commands,
+    /// What is handed to the simulator (scenario underneath, ROS on top); no allocation per tick.
+    effective: Commands,
+    /// The environment now in force (the scenario's, changed by ROS parameters).
+    environment: EnvironmentConfig,
+    /// Simulation time of the last reset: the timeline runs from there.
+    timeline_origin_s: f64,
+    substeps: u32,
+}
+
+impl ScenarioHost {
+    pub fn new(scenario: Scenario) -> Result<Self, crate::config::ConfigError> {
+        let sim = scenario.build_simulator()?;
+        let timeline = Timeline::new(&scenario);
+        let scenario_commands = scenario.initial_commands();
+        let environment = scenario.environment.clone();
+        Ok(Self {
+            effective: scenario_commands.clone(),
+            substeps: scenario.substeps().max(1),
+            scenario,
+            sim,
+            timeline,
+            scenario_commands,
+            environment,
+            timeline_origin_s: 0.0,
+        })
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+}
+
+impl SimHost for ScenarioHost {
+    fn step_s(&self) -> f64 {
+        self.sim.step_s() * self.substeps as f64
+    }
+
+    fn step(
+        &mut self,
+        commands: &Commands,
+        speed_set: &[bool],
+        angle_set: &[bool],
+    ) -> Result<(), SimError> {
+        for _ in 0..self.substeps {
+            let t = self.sim.time_s() - self.timeline_origin_s;
+            if let Err(e) = self.timeline.apply(
+                t,
+                &mut self.scenario_commands,
+                &mut self.sim,
+                &self.scenario,
+            ) {
+                log::error!("timeline: {e}");
+            }
+            let (sc, eff) = (&self.scenario_commands, &mut self.effective);
+            eff.tau_body = sc.tau_body + commands.tau_body;
+            for i in 0..eff.thruster_speed.len() {
+                eff.thruster_speed[i] = if speed_set[i] {
+                    commands.thruster_speed[i]
+                } else {
+                    sc.thruster_speed[i]
+                };
+                eff.thruster_angle_rad[i] = if angle_set[i] {
+                    commands.thruster_angle_rad[i]
+                } else {
+                    sc.thruster_angle_rad[i]
+                };
+            }
+            self.sim.step(&self.effective)?;
+        }
+        Ok(())
+    }
+
+    fn state(&self) -> &State {
+        self.sim.state()
+    }
+
+    fn output(&self) -> &StepOutput {
+        self.sim.last_output()
+    }
+
+    fn reset(&mut self) -> Result<(), String> {
+        // The scenario starts over from its initial state, its commands and its timeline;
+        // the clock keeps running (reset_state keeps the time).
+        self.sim.reset_state();
+        for i in 0..self.sim.thrusters().len() {
+            self.sim.set_thruster_failed(i, false);
+        }
+        let env = self
+            .scenario
+            .build_environment(&self.scenario.environment)
+            .map_err(|e| e.to_string())?;
+        self.sim.replace_environment(env);
+        self.environment = self.scenario.environment.clone();
+        self.timeline.restart();
+        self.scenario_commands = self.scenario.initial_commands();
+        self.timeline_origin_s = self.sim.time_s();
+        Ok(())
+    }
+
+    fn thrusters(&self) -> Vec<ThrusterInfo> {
+        self.sim
+            .thrusters()
+            .iter()
+            .map(|t| ThrusterInfo {
+                name: t.name.clone(),
+                azimuth: matches!(t.orientation, Orientation::Azimuth { .. }),
+                position_frd_m: t.position_m,
+                direction_frd: match &t.orientation {
+                    Orientation::Fixed { direction } => *direction,
+                    Orientation::Azimuth { .. } => Vector3::new(1.0, 0.0, 0.0),
+                },
+            })
+            .collect()
+    }
+
+    fn parameters(&self) -> Vec<(String, ParameterValue)> {
+        self.environment
+            .parameters()
+            .into_iter()
+            .map(|(k, v)| (k, to_ros(v)))
+            .collect()
+    }
+
+    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
+        if !name.starts_with("environment.") {
+            return Err(format!(
+                "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
+            ));
+        }
+        let v = from_ros(value)
+            .ok_or_else(|| format!("{name}: expected a bool, integer, double or string"))?;
+        // Validated as a whole, exactly as the file's `environment:` section is.
+        let mut cfg = self.environment.clone();
+        cfg.set_parameter(name, v)?;
+        let env = self
+            .scenario
+            .build_environment(&cfg)
+            .map_err(|e| format!("{}: {}", e.key_path, e.message))?;
+        self.environment = cfg;
+        self.sim.replace_environment(env);
+        Ok(())
+    }
+}
+
+fn to_ros(v: EnvParam) -> ParameterValue {
+    match v {
+        EnvParam::Float(x) => ParameterValue::Double(x),
+        EnvParam::Integer(i) => ParameterValue::Integer(i),
+        EnvParam::Bool(b) => ParameterValue::Boolean(b),
+        EnvParam::String(s) => ParameterValue::String(s),
+    }
+}
+
+fn from_ros(v: &ParameterValue) -> Option<EnvParam> {
+    Some(match v {
+        ParameterValue::Double(x) => EnvParam::Float(*x),
+        ParameterValue::Integer(i) => EnvParam::Integer(*i),
+        ParameterValue::Boolean(b) => EnvParam::Bool(*b),
+        ParameterValue::String(s) => EnvParam::String(s.clone()),
+        _ => return None,
+    })
+}

@@ -115,3 +115,35 @@ def test_watchdog_zeroes_thrust_after_the_timeout(sim):
     # A new command clears it.
     cmd.write(rt.Wrench(force=rt.Vector3(10.0, 0, 0)))
     assert Peer.take_until(thrust, lambda m: m.wrench.force.x == 10.0, timeout=2)
+
+
+def test_azimuth_thruster_angle_turns_the_thrust_and_its_frame(sim, tmp_path):
+    # The Otter with its port propeller on an azimuth mount (90 deg/s).
+    text = (vessel_files.REPO / "config" / "vessels" / "otter.yaml").read_text()
+    first = text.index("    direction: [1.0, 0.0, 0.0]")
+    text = text[:first] + "    azimuth: {rate_limit_deg_s: 90.0}" + text[first + len("    direction: [1.0, 0.0, 0.0]"):]
+    vessel = tmp_path / "otter_azimuth.yaml"
+    vessel.write_text(text)
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, vessel=str(vessel)))
+    p = node.peer
+    assert len(p.wait_remote("sub", f"rt{NS}/thrusters/port/angle", 1)) == 1
+    assert p.remote("sub", f"rt{NS}/thrusters/starboard/angle") == []
+    thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    tf = p.reader("/tf", rt.TFMessage, qos=COLLECT_QOS)
+    speed = p.writer(f"{NS}/thrusters/port/cmd", rt.Float64)
+    angle = p.writer(f"{NS}/thrusters/port/angle", rt.Float64)
+    for e in (thrust, tf, speed, angle):
+        Peer.wait_matched(e)
+    a = 0.5  # rad, FLU: toward port
+    for _ in range(25):
+        speed.write(rt.Float64(80.0))
+        angle.write(rt.Float64(a))
+        time.sleep(0.05)
+    k = vessel_files.thrusters("otter")[0]["thrust"]["k_ahead"]
+    f = k * 80.0**2
+    w = Peer.latest(thrust).wrench
+    assert abs(w.force.x - f * math.cos(a)) < 1e-3 * f and abs(w.force.y - f * math.sin(a)) < 1e-3 * f
+    frames = [t for m in Peer.collect({"t": tf}, 0.3)["t"] for t in m.transforms if t.child_frame_id == "otter/thruster_port"]
+    assert frames and frames[-1].header.frame_id == "otter/base_link"
+    q = frames[-1].transform.rotation
+    assert abs(2 * math.atan2(q.z, q.w) - a) < 1e-6

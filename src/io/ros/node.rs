@@ -1165,7 +1165,8 @@ impl Loop {
             },
         ];
         let _ = enu;
-        for t in &self.thrusters {
+        // Azimuth thrusters turn: their frames go on /tf with each state instead.
+        for t in self.thrusters.iter().filter(|t| !t.azimuth) {
             let suffix = if enu { "" } else { "_frd" };
             transforms.push(TransformStamped {
                 header: header(&f.body),
@@ -1310,23 +1311,36 @@ impl Loop {
             fails,
         );
         if let Some(tf) = &self.pubs.tf {
-            publish(
-                tf,
-                TFMessage {
-                    transforms: vec![TransformStamped {
-                        header: Header {
-                            stamp,
-                            frame_id: f.world.clone(),
-                        },
-                        child_frame_id: f.body.clone(),
-                        transform: Transform {
-                            translation: pos,
-                            rotation: pose.orientation,
-                        },
-                    }],
+            let mut transforms = vec![TransformStamped {
+                header: Header {
+                    stamp,
+                    frame_id: f.world.clone(),
                 },
-                fails,
-            );
+                child_frame_id: f.body.clone(),
+                transform: Transform {
+                    translation: pos,
+                    rotation: pose.orientation,
+                },
+            }];
+            let enu = fr.convention == FrameConvention::EnuFlu;
+            for (t, st) in self.thrusters.iter().zip(&s.thrusters).filter(|(t, _)| t.azimuth) {
+                // The azimuth angle turns about body z (FRD down; FLU up: the sign flips).
+                let a = if enu { -st.angle_rad } else { st.angle_rad };
+                transforms.push(TransformStamped {
+                    header: body_h.clone(),
+                    child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, if enu { "" } else { "_frd" }),
+                    transform: Transform {
+                        translation: fr.body_vec(&t.position_frd_m),
+                        rotation: Quaternion {
+                            x: 0.0,
+                            y: 0.0,
+                            z: (a / 2.0).sin(),
+                            w: (a / 2.0).cos(),
+                        },
+                    },
+                });
+            }
+            publish(tf, TFMessage { transforms }, fails);
         }
     }
 

@@ -2,6 +2,8 @@
 then integrates. A wrench moves the vessel as M nu_dot = tau says, and a closed loop is
 deterministic: the same seed gives the same trajectory, bit for bit."""
 
+import time
+
 import numpy as np
 
 import ros_types as rt
@@ -99,3 +101,32 @@ def test_lockstep_waits_for_its_controller_then_times_out_and_counts(sim):
     assert all(b - a == STEP_NS for a, b in zip(stamps, stamps[1:]))
     values = {kv.key: kv.value for kv in got["d"][-1].status[0].values}
     assert values["mode"] == "lockstep" and int(values["lockstep_timeouts"]) >= 10
+
+
+def test_scenario_commands_and_timeline_run_under_the_ros_commands(sim):
+    # The scenario holds both propellers at 50 rad/s; at 0.2 s a 20 N sway wrench (FRD +y,
+    # to starboard) comes on for 0.2 s; at 0.3 s the starboard propeller fails. The
+    # controller adds 10 N ahead: ROS tau adds to the scenario's.
+    text = scenario_yaml(mode="lockstep", rate_hz=100) + """commands:
+  thruster_speed: {port: 50.0, starboard: 50.0}
+timeline:
+  - at_s: 0.2
+    wrench: {tau: {y_n: 20.0}, duration_s: 0.2}
+  - at_s: 0.3
+    fail_thrusters: [starboard]
+"""
+    node = sim(text)
+    ctl = LockstepController(node.peer, NS, lambda o: ((10.0, 0, 0), (0, 0, 0)))
+    thrust = node.peer.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    Peer.wait_matched(thrust)
+    ctl.run(80)
+    time.sleep(0.1)
+    by_t = {round(stamp_ns(m.header.stamp) / STEP_NS): m.wrench for m in thrust.take(N=1000)}
+    k = vessel_files.thrusters("otter")[0]["thrust"]["k_ahead"]
+    w = by_t[15]
+    assert w.force.y == 0.0 and w.torque.z == 0.0
+    assert 10.0 < w.force.x < 10.0 + 2 * k * 50.0**2 + 1e-9
+    assert all(abs(by_t[t].force.y + 20.0) < 1e-9 for t in range(22, 39)), "the wrench, FLU y = -FRD y"
+    assert all(by_t[t].force.y == 0.0 for t in range(42, 75))
+    # After the failure only the port propeller pushes: a yaw moment to starboard (FLU -z).
+    assert by_t[70].torque.z < 0 and by_t[25].torque.z == 0.0

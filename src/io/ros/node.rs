@@ -1323,12 +1323,22 @@ impl Loop {
                 },
             }];
             let enu = fr.convention == FrameConvention::EnuFlu;
-            for (t, st) in self.thrusters.iter().zip(&s.thrusters).filter(|(t, _)| t.azimuth) {
+            for (t, st) in self
+                .thrusters
+                .iter()
+                .zip(&s.thrusters)
+                .filter(|(t, _)| t.azimuth)
+            {
                 // The azimuth angle turns about body z (FRD down; FLU up: the sign flips).
                 let a = if enu { -st.angle_rad } else { st.angle_rad };
                 transforms.push(TransformStamped {
                     header: body_h.clone(),
-                    child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, if enu { "" } else { "_frd" }),
+                    child_frame_id: format!(
+                        "{}thruster_{}{}",
+                        f.prefix,
+                        t.name,
+                        if enu { "" } else { "_frd" }
+                    ),
                     transform: Transform {
                         translation: fr.body_vec(&t.position_frd_m),
                         rotation: Quaternion {

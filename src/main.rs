@@ -35,10 +35,6 @@ fn main() {
 }
 
 fn run_or_check(argv: &[String], check: bool) -> i32 {
-    if std::env::var_os("RUST_LOG").is_none() {
-        std::env::set_var("RUST_LOG", "info,rustdds=error,ros2_client=warn");
-    }
-    env_logger_init();
     let (ros_args, rest) = match args::parse(argv) {
         Ok(v) => v,
         Err(e) => {
@@ -46,6 +42,13 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
             return 2;
         }
     };
+    // `--ros-args --log-level LEVEL` wins over RUST_LOG (default info).
+    if let Some(level) = &ros_args.log_level {
+        std::env::set_var("RUST_LOG", level.to_lowercase());
+    } else if std::env::var_os("RUST_LOG").is_none() {
+        std::env::set_var("RUST_LOG", "info");
+    }
+    env_logger_init();
     if rest.len() > 1 || rest.first().is_some_and(|a| a.starts_with('-')) {
         eprintln!("vessel-sim: unexpected arguments {rest:?}\n{USAGE}");
         return 2;

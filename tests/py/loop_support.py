@@ -93,33 +93,12 @@ def set_key(text: str, key: str, value) -> str:
     return new
 
 
-def inline_vessel(text: str) -> str:
-    """`vessel: <catalogue name>` -> the catalogue file inline, plus the wind/waves sections of
-    examples/scenarios/vessel_sections/<name>.yaml that the catalogue file does not have yet."""
-    m = re.search(r"^vessel:\s*(\w+)\s*(#.*)?$", text, re.M)
-    if not m:
-        return text
-    name = m.group(1)
-    vessel = (REPO / "config" / "vessels" / f"{name}.yaml").read_text()
-    extra = SCENARIOS / "vessel_sections" / f"{name}.yaml"
-    if extra.is_file():
-        sections = re.split(r"(?m)^(?=[a-z_]+:)", extra.read_text())
-        for sec in sections:
-            key = re.match(r"([a-z_]+):", sec)
-            if key and not re.search(rf"(?m)^{key.group(1)}:", vessel):
-                # Paths in a vessel file are relative to it: make them absolute.
-                sec = re.sub(r"(file:\s*)(\.\./\S+)", lambda f: f.group(1) + str((REPO / "config/vessels" / f.group(2)).resolve()), sec)
-                vessel += "\n" + sec
-    body = "\n".join("  " + line for line in vessel.splitlines())
-    return text[: m.start()] + "vessel:\n" + body + "\n" + text[m.end():]
-
-
 def scenario(name: str, **values) -> str:
     """An examples/scenarios file, ready to run, with `key=value` lines replaced."""
     text = (SCENARIOS / f"{name}.yaml").read_text()
     for k, v in values.items():
         text = set_key(text, k, v)
-    return inline_vessel(text)
+    return text
 
 
 # ---------------------------------------------------------------- the loop

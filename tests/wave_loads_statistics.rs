@@ -12,9 +12,9 @@ use std::sync::Arc;
 
 use rao_support::{repo_config, shared_dir};
 use vessel_sim::config::rao_files::read_mss_json;
-use vessel_sim::model::environment::rao::{encounter_frequency, Complex, RaoTable, VesselRaos};
+use vessel_sim::model::environment::rao::{Complex, RaoTable, VesselRaos};
 use vessel_sim::model::environment::wave_loads::WaveLoadModel;
-use vessel_sim::model::environment::waves::WaveComponent;
+use vessel_sim::model::environment::waves::{encounter_frequency, WaveComponent};
 use vessel_sim::model::rng::Rng;
 use vessel_sim::model::Vector6;
 
@@ -255,7 +255,7 @@ fn encounter_frequency_matches_mss_and_arises_from_motion() {
         .unwrap();
     for line in csv.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        let we = encounter_frequency(v[0], v[1], v[2].to_radians(), 9.81);
+        let we = encounter_frequency(v[0], v[1], v[2].to_radians());
         assert!(
             (we - v[3]).abs() <= 1e-12 * v[3].abs().max(1.0),
             "{line}: {we}"
@@ -289,7 +289,7 @@ fn encounter_frequency_matches_mss_and_arises_from_motion() {
             prev = x;
         }
         let measured = PI * (crossings - 1) as f64 / (last - first.unwrap());
-        let expected = encounter_frequency(omega, u, beta, G);
+        let expected = encounter_frequency(omega, u, beta);
         assert!(
             (measured - expected).abs() <= 2e-3 * expected,
             "beta {beta}: measured {measured} vs (25) {expected}"

@@ -292,11 +292,3 @@ pub struct VesselRaos {
     /// Mean drift coefficients F2: N/m^2, N m/m^2. `None`: no drift (zero).
     pub drift: Option<RaoTable<f64>>,
 }
-
-/// Encounter frequency (25) in deep water, rad/s: omega_e = omega - omega^2 U cos(beta) / g,
-/// U the speed over ground along the heading, beta the wave heading (0 following sea).
-/// The wave loads need no call to it: their phase omega t - k.x(t) at the craft's moving
-/// position changes at exactly this rate.
-pub fn encounter_frequency(omega_rad_s: f64, speed_mps: f64, beta_rad: f64, g_mps2: f64) -> f64 {
-    omega_rad_s - omega_rad_s * omega_rad_s * speed_mps * beta_rad.cos() / g_mps2
-}

@@ -93,6 +93,8 @@ def realtime_run(duration_s):
         "duration_s": round(t1 - t0, 1),
         "tick_jitter_us": s["jitter_us"],
         "overruns": s["overruns"],
+        "max_step_us": s["max_step_us"],
+        "max_publish_us": s["max_publish_us"],
         "ticks": s["ticks"],
         "cpu_share_of_one_core": round((cpu1 - cpu0) / (t1 - t0), 4),
         "rss_mb": round(rss, 1),

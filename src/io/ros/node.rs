@@ -816,6 +816,9 @@ struct Stats {
     lockstep_timeouts: u64,
     watchdog_trips: u64,
     jitter: Jitter,
+    /// Longest physics step and longest publication of one tick, us (where a late tick went).
+    max_step_us: f64,
+    max_publish_us: f64,
 }
 
 impl Loop {
@@ -999,9 +1002,10 @@ impl Loop {
         let (p50, p99, max) = Jitter::stats(&stats.jitter.run);
         let sim_s = tick as f64 * step_s;
         eprintln!(
-            "{{\"summary\":\"vessel-sim\",\"mode\":\"{}\",\"ticks\":{},\"sim_time_s\":{:.6},\"wall_s\":{:.6},\"real_time_factor\":{:.3},\"overruns\":{},\"jitter_us\":{{\"p50\":{:.1},\"p99\":{:.1},\"max\":{:.1}}},\"publish_failures\":{},\"lockstep_timeouts\":{},\"watchdog_trips\":{}}}",
+            "{{\"summary\":\"vessel-sim\",\"mode\":\"{}\",\"ticks\":{},\"sim_time_s\":{:.6},\"wall_s\":{:.6},\"real_time_factor\":{:.3},\"overruns\":{},\"jitter_us\":{{\"p50\":{:.1},\"p99\":{:.1},\"max\":{:.1}}},\"publish_failures\":{},\"lockstep_timeouts\":{},\"watchdog_trips\":{},\"max_step_us\":{:.1},\"max_publish_us\":{:.1}}}",
             configured.name(), tick, sim_s, wall, if wall > 0.0 { sim_s / wall } else { 0.0 },
-            stats.overruns, p50, p99, max, stats.publish_failures, stats.lockstep_timeouts, stats.watchdog_trips
+            stats.overruns, p50, p99, max, stats.publish_failures, stats.lockstep_timeouts, stats.watchdog_trips,
+            stats.max_step_us, stats.max_publish_us
         );
         match fault {
             Some(f) if self.settings.duration_s.is_some() => Err(f),
@@ -1052,11 +1056,13 @@ impl Loop {
                 (g.commands.clone(), g.speed_set.clone(), g.angle_set.clone())
             }
         };
+        let t_step = Instant::now();
         if let Err(e) = self.host.step(&commands.0, &commands.1, &commands.2) {
             error!("simulation fault, paused: {e}");
             *fault = Some(e.to_string());
             return;
         }
+        stats.max_step_us = stats.max_step_us.max(t_step.elapsed().as_secs_f64() * 1e6);
         *tick += 1;
         stats.ticks += 1;
         self.shared
@@ -1064,7 +1070,9 @@ impl Loop {
             .store(*tick as i64 * step_ns, Ordering::Release);
         if (*tick).is_multiple_of(self.plan.publish_every) {
             let stamp = self.stamp(epoch_ns, *tick, step_ns);
+            let t_pub = Instant::now();
             self.publish_state(stamp, stats);
+            stats.max_publish_us = stats.max_publish_us.max(t_pub.elapsed().as_secs_f64() * 1e6);
             *last_published_stamp = stamp.to_nanos();
         }
     }

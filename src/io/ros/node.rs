@@ -9,7 +9,7 @@
 //! the configured service mapping (so Cyclone users get parameters too).
 
 use std::net::Ipv4Addr;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -31,6 +31,7 @@ use super::host::{SimHost, ThrusterInfo};
 use super::messages::*;
 use super::topics::{ros_default, tf_static, Names};
 use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
+use crate::model::simulator::{State, StepOutput};
 use crate::model::Vector3 as V3;
 
 /// How the loop paces ticks.
@@ -551,14 +552,29 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
 
     // --- the loop ------------------------------------------------------------------------
     let fqn = names.fully_qualified();
+    let failures = Arc::new(AtomicU64::new(0));
+    let max_publish_us = Arc::new(AtomicU64::new(0));
+    let (out_tx, out_rx) = mpsc::sync_channel::<OutMsg>(256);
+    let outbox = Outbox {
+        pubs,
+        tf_static: tf_static_pub,
+        frames,
+        frame_ids: plan.frames.clone(),
+        thrusters,
+        failures: failures.clone(),
+        max_publish_us: max_publish_us.clone(),
+    };
+    let publisher_thread = std::thread::Builder::new()
+        .name("sim-publish".into())
+        .spawn(move || outbox.run(out_rx))
+        .map_err(|e| format!("publisher thread: {e}"))?;
     let mut lp = Loop {
         host,
         settings: settings.clone(),
         plan: plan.clone(),
-        frames,
-        thrusters,
-        pubs,
-        tf_static: tf_static_pub,
+        out: out_tx,
+        failures,
+        max_publish_us,
         shared,
         ctl_rx,
         params,
@@ -572,6 +588,8 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         .map_err(|e| format!("loop thread: {e}"))?
         .join()
         .map_err(|_| "the simulation loop panicked".to_string())?;
+    // The loop dropped its sender: the publisher drains what is queued and ends.
+    let _ = publisher_thread.join();
     drop(node);
     runtime.shutdown_timeout(Duration::from_millis(200));
     result
@@ -791,14 +809,273 @@ fn spawn_parameter_services(
     Ok(())
 }
 
+/// What the loop hands to the publisher thread, in order.
+enum OutMsg {
+    Static(Time),
+    State(Time, Box<(State, StepOutput)>),
+    Diagnostics(DiagnosticArray),
+}
+
+/// The publishers, owned by their own thread: a DDS write that stalls (locks shared with
+/// RustDDS's event loop, a full reliable window) delays messages, never the tick schedule.
+struct Outbox {
+    pubs: Pubs,
+    tf_static: Option<Publisher<TFMessage>>,
+    frames: Frames,
+    frame_ids: FrameIds,
+    thrusters: Vec<ThrusterInfo>,
+    failures: Arc<AtomicU64>,
+    /// Longest publication of one tick, us (as f64 bits).
+    max_publish_us: Arc<AtomicU64>,
+}
+
+impl Outbox {
+    fn run(self, rx: mpsc::Receiver<OutMsg>) {
+        while let Ok(m) = rx.recv() {
+            match m {
+                OutMsg::Static(stamp) => self.publish_static(stamp),
+                OutMsg::State(stamp, b) => {
+                    let t = Instant::now();
+                    self.publish_state(stamp, &b.0, &b.1);
+                    let us = t.elapsed().as_secs_f64() * 1e6;
+                    let prev = f64::from_bits(self.max_publish_us.load(Ordering::Relaxed));
+                    if us > prev {
+                        self.max_publish_us.store(us.to_bits(), Ordering::Relaxed);
+                    }
+                }
+                OutMsg::Diagnostics(d) => {
+                    let _ = self.pubs.diagnostics.publish(d);
+                }
+            }
+        }
+    }
+
+    fn publish_static(&self, stamp: Time) {
+        let Some(p) = &self.tf_static else { return };
+        let f = &self.frame_ids;
+        let enu = self.frames.convention == FrameConvention::EnuFlu;
+        let header = |frame: &str| Header {
+            stamp,
+            frame_id: frame.to_string(),
+        };
+        let mut transforms = vec![
+            TransformStamped {
+                header: header(&f.world),
+                child_frame_id: f.world_companion.clone(),
+                // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
+                transform: Transform {
+                    translation: Vector3::default(),
+                    rotation: to_msg_q(&q_enu_from_ned()),
+                },
+            },
+            TransformStamped {
+                header: header(&f.body),
+                child_frame_id: f.body_companion.clone(),
+                transform: Transform {
+                    translation: Vector3::default(),
+                    rotation: to_msg_q(&q_frd_from_flu()),
+                },
+            },
+        ];
+        let _ = enu;
+        // Azimuth thrusters turn: their frames go on /tf with each state instead.
+        for t in self.thrusters.iter().filter(|t| !t.azimuth) {
+            let suffix = if enu { "" } else { "_frd" };
+            transforms.push(TransformStamped {
+                header: header(&f.body),
+                child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, suffix),
+                transform: Transform {
+                    translation: self.frames.body_vec(&t.position_frd_m),
+                    rotation: self.frames.thruster_rotation(&t.direction_frd),
+                },
+            });
+        }
+        let _ = p.publish(TFMessage { transforms });
+    }
+
+    fn publish_state(&self, stamp: Time, s: &State, out: &StepOutput) {
+        let f = &self.frame_ids;
+        let fr = &self.frames;
+        let mut failures = 0u64;
+        let fails = &mut failures;
+        let world_h = Header {
+            stamp,
+            frame_id: f.world.clone(),
+        };
+        let body_h = Header {
+            stamp,
+            frame_id: f.body.clone(),
+        };
+        let pos = fr.world_vec(&V3::new(s.eta[0], s.eta[1], s.eta[2]));
+        let pose = Pose {
+            position: Point {
+                x: pos.x,
+                y: pos.y,
+                z: pos.z,
+            },
+            orientation: fr.attitude(&s.attitude_wxyz),
+        };
+        let (lin, ang) = fr.body_pair(&s.nu);
+        let twist = Twist {
+            linear: lin,
+            angular: ang,
+        };
+        let (alin, aang) = fr.body_pair(&s.nu_dot);
+
+        publish(&self.pubs.clock, Clock { clock: stamp }, fails);
+        publish(
+            &self.pubs.odom,
+            Odometry {
+                header: world_h.clone(),
+                child_frame_id: f.body.clone(),
+                pose: PoseWithCovariance {
+                    pose,
+                    covariance: Covariance::default(),
+                },
+                twist: TwistWithCovariance {
+                    twist,
+                    covariance: Covariance::default(),
+                },
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.pose,
+            PoseStamped {
+                header: world_h.clone(),
+                pose,
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.twist,
+            TwistStamped {
+                header: body_h.clone(),
+                twist,
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.accel,
+            AccelStamped {
+                header: body_h.clone(),
+                accel: Accel {
+                    linear: alin,
+                    angular: aang,
+                },
+            },
+            fails,
+        );
+        let l = &out.loads;
+        for (name, p) in &self.pubs.wrenches {
+            let six = match *name {
+                "wind" => &l.wind,
+                "waves" => &l.waves,
+                "drift" => &l.drift,
+                "current" => &l.current,
+                "thrust" => &l.thrust,
+                _ => &l.environment,
+            };
+            let (force, torque) = fr.body_pair(six);
+            publish(
+                p,
+                WrenchStamped {
+                    header: body_h.clone(),
+                    wrench: Wrench { force, torque },
+                },
+                fails,
+            );
+        }
+        let e = &out.environment;
+        publish(
+            &self.pubs.wind,
+            Vector3Stamped {
+                header: world_h.clone(),
+                vector: fr.world_vec(&e.wind_ned_mps),
+            },
+            fails,
+        );
+        publish(
+            &self.pubs.current,
+            Vector3Stamped {
+                header: world_h.clone(),
+                vector: fr.world_vec(&e.current_ned_mps),
+            },
+            fails,
+        );
+        // The sea surface at the craft: x, y its horizontal position, z the elevation
+        // (up in ENU; NED's z points down, so there it is -elevation).
+        let z = if fr.convention == FrameConvention::EnuFlu {
+            e.wave_elevation_m
+        } else {
+            -e.wave_elevation_m
+        };
+        publish(
+            &self.pubs.elevation,
+            PointStamped {
+                header: world_h,
+                point: Point {
+                    x: pos.x,
+                    y: pos.y,
+                    z,
+                },
+            },
+            fails,
+        );
+        if let Some(tf) = &self.pubs.tf {
+            let mut transforms = vec![TransformStamped {
+                header: Header {
+                    stamp,
+                    frame_id: f.world.clone(),
+                },
+                child_frame_id: f.body.clone(),
+                transform: Transform {
+                    translation: pos,
+                    rotation: pose.orientation,
+                },
+            }];
+            let enu = fr.convention == FrameConvention::EnuFlu;
+            for (t, st) in self
+                .thrusters
+                .iter()
+                .zip(&s.thrusters)
+                .filter(|(t, _)| t.azimuth)
+            {
+                // The azimuth angle turns about body z (FRD down; FLU up: the sign flips).
+                let a = if enu { -st.angle_rad } else { st.angle_rad };
+                transforms.push(TransformStamped {
+                    header: body_h.clone(),
+                    child_frame_id: format!(
+                        "{}thruster_{}{}",
+                        f.prefix,
+                        t.name,
+                        if enu { "" } else { "_frd" }
+                    ),
+                    transform: Transform {
+                        translation: fr.body_vec(&t.position_frd_m),
+                        rotation: Quaternion {
+                            x: 0.0,
+                            y: 0.0,
+                            z: (a / 2.0).sin(),
+                            w: (a / 2.0).cos(),
+                        },
+                    },
+                });
+            }
+            publish(tf, TFMessage { transforms }, fails);
+        }
+        self.failures.fetch_add(failures, Ordering::Relaxed);
+    }
+}
+
 struct Loop {
     host: Box<dyn SimHost>,
     settings: NodeSettings,
     plan: Plan,
-    frames: Frames,
-    thrusters: Vec<ThrusterInfo>,
-    pubs: Pubs,
-    tf_static: Option<Publisher<TFMessage>>,
+    out: mpsc::SyncSender<OutMsg>,
+    /// Publications lost (full window in real time, full queue to the publisher thread).
+    failures: Arc<AtomicU64>,
+    max_publish_us: Arc<AtomicU64>,
     shared: Shared,
     ctl_rx: mpsc::Receiver<Control>,
     params: ParamTable,
@@ -812,13 +1089,11 @@ struct Loop {
 struct Stats {
     ticks: u64,
     overruns: u64,
-    publish_failures: u64,
     lockstep_timeouts: u64,
     watchdog_trips: u64,
     jitter: Jitter,
-    /// Longest physics step and longest publication of one tick, us (where a late tick went).
+    /// Longest physics step of one tick, us.
     max_step_us: f64,
-    max_publish_us: f64,
 }
 
 impl Loop {
@@ -1004,8 +1279,8 @@ impl Loop {
         eprintln!(
             "{{\"summary\":\"vessel-sim\",\"mode\":\"{}\",\"ticks\":{},\"sim_time_s\":{:.6},\"wall_s\":{:.6},\"real_time_factor\":{:.3},\"overruns\":{},\"jitter_us\":{{\"p50\":{:.1},\"p99\":{:.1},\"max\":{:.1}}},\"publish_failures\":{},\"lockstep_timeouts\":{},\"watchdog_trips\":{},\"max_step_us\":{:.1},\"max_publish_us\":{:.1}}}",
             configured.name(), tick, sim_s, wall, if wall > 0.0 { sim_s / wall } else { 0.0 },
-            stats.overruns, p50, p99, max, stats.publish_failures, stats.lockstep_timeouts, stats.watchdog_trips,
-            stats.max_step_us, stats.max_publish_us
+            stats.overruns, p50, p99, max, self.failures.load(Ordering::Relaxed), stats.lockstep_timeouts, stats.watchdog_trips,
+            stats.max_step_us, f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
         );
         match fault {
             Some(f) if self.settings.duration_s.is_some() => Err(f),
@@ -1070,9 +1345,7 @@ impl Loop {
             .store(*tick as i64 * step_ns, Ordering::Release);
         if (*tick).is_multiple_of(self.plan.publish_every) {
             let stamp = self.stamp(epoch_ns, *tick, step_ns);
-            let t_pub = Instant::now();
             self.publish_state(stamp, stats);
-            stats.max_publish_us = stats.max_publish_us.max(t_pub.elapsed().as_secs_f64() * 1e6);
             *last_published_stamp = stamp.to_nanos();
         }
     }
@@ -1145,220 +1418,27 @@ impl Loop {
         }
     }
 
-    fn publish_static(&self, stamp: Time) {
-        let Some(p) = &self.tf_static else { return };
-        let f = &self.plan.frames;
-        let enu = self.frames.convention == FrameConvention::EnuFlu;
-        let header = |frame: &str| Header {
+    /// Queue tick `stamp`'s state for publication. Real time never waits for the
+    /// publisher (a full queue is a lost publication, counted); the other modes wait.
+    fn publish_state(&self, stamp: Time, _stats: &mut Stats) {
+        let msg = OutMsg::State(
             stamp,
-            frame_id: frame.to_string(),
-        };
-        let mut transforms = vec![
-            TransformStamped {
-                header: header(&f.world),
-                child_frame_id: f.world_companion.clone(),
-                // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_enu_from_ned()),
-                },
-            },
-            TransformStamped {
-                header: header(&f.body),
-                child_frame_id: f.body_companion.clone(),
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_frd_from_flu()),
-                },
-            },
-        ];
-        let _ = enu;
-        // Azimuth thrusters turn: their frames go on /tf with each state instead.
-        for t in self.thrusters.iter().filter(|t| !t.azimuth) {
-            let suffix = if enu { "" } else { "_frd" };
-            transforms.push(TransformStamped {
-                header: header(&f.body),
-                child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, suffix),
-                transform: Transform {
-                    translation: self.frames.body_vec(&t.position_frd_m),
-                    rotation: self.frames.thruster_rotation(&t.direction_frd),
-                },
-            });
-        }
-        let _ = p.publish(TFMessage { transforms });
+            Box::new((self.host.state().clone(), self.host.output().clone())),
+        );
+        self.send(msg);
     }
 
-    fn publish_state(&self, stamp: Time, stats: &mut Stats) {
-        let s = self.host.state();
-        let out = self.host.output();
-        let f = &self.plan.frames;
-        let fr = &self.frames;
-        let fails = &mut stats.publish_failures;
-        let world_h = Header {
-            stamp,
-            frame_id: f.world.clone(),
-        };
-        let body_h = Header {
-            stamp,
-            frame_id: f.body.clone(),
-        };
-        let pos = fr.world_vec(&V3::new(s.eta[0], s.eta[1], s.eta[2]));
-        let pose = Pose {
-            position: Point {
-                x: pos.x,
-                y: pos.y,
-                z: pos.z,
-            },
-            orientation: fr.attitude(&s.attitude_wxyz),
-        };
-        let (lin, ang) = fr.body_pair(&s.nu);
-        let twist = Twist {
-            linear: lin,
-            angular: ang,
-        };
-        let (alin, aang) = fr.body_pair(&s.nu_dot);
+    fn publish_static(&self, stamp: Time) {
+        self.send(OutMsg::Static(stamp));
+    }
 
-        publish(&self.pubs.clock, Clock { clock: stamp }, fails);
-        publish(
-            &self.pubs.odom,
-            Odometry {
-                header: world_h.clone(),
-                child_frame_id: f.body.clone(),
-                pose: PoseWithCovariance {
-                    pose,
-                    covariance: Covariance::default(),
-                },
-                twist: TwistWithCovariance {
-                    twist,
-                    covariance: Covariance::default(),
-                },
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.pose,
-            PoseStamped {
-                header: world_h.clone(),
-                pose,
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.twist,
-            TwistStamped {
-                header: body_h.clone(),
-                twist,
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.accel,
-            AccelStamped {
-                header: body_h.clone(),
-                accel: Accel {
-                    linear: alin,
-                    angular: aang,
-                },
-            },
-            fails,
-        );
-        let l = &out.loads;
-        for (name, p) in &self.pubs.wrenches {
-            let six = match *name {
-                "wind" => &l.wind,
-                "waves" => &l.waves,
-                "drift" => &l.drift,
-                "current" => &l.current,
-                "thrust" => &l.thrust,
-                _ => &l.environment,
-            };
-            let (force, torque) = fr.body_pair(six);
-            publish(
-                p,
-                WrenchStamped {
-                    header: body_h.clone(),
-                    wrench: Wrench { force, torque },
-                },
-                fails,
-            );
-        }
-        let e = &out.environment;
-        publish(
-            &self.pubs.wind,
-            Vector3Stamped {
-                header: world_h.clone(),
-                vector: fr.world_vec(&e.wind_ned_mps),
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.current,
-            Vector3Stamped {
-                header: world_h.clone(),
-                vector: fr.world_vec(&e.current_ned_mps),
-            },
-            fails,
-        );
-        // The sea surface at the craft: x, y its horizontal position, z the elevation
-        // (up in ENU; NED's z points down, so there it is -elevation).
-        let z = if fr.convention == FrameConvention::EnuFlu {
-            e.wave_elevation_m
-        } else {
-            -e.wave_elevation_m
-        };
-        publish(
-            &self.pubs.elevation,
-            PointStamped {
-                header: world_h,
-                point: Point {
-                    x: pos.x,
-                    y: pos.y,
-                    z,
-                },
-            },
-            fails,
-        );
-        if let Some(tf) = &self.pubs.tf {
-            let mut transforms = vec![TransformStamped {
-                header: Header {
-                    stamp,
-                    frame_id: f.world.clone(),
-                },
-                child_frame_id: f.body.clone(),
-                transform: Transform {
-                    translation: pos,
-                    rotation: pose.orientation,
-                },
-            }];
-            let enu = fr.convention == FrameConvention::EnuFlu;
-            for (t, st) in self
-                .thrusters
-                .iter()
-                .zip(&s.thrusters)
-                .filter(|(t, _)| t.azimuth)
-            {
-                // The azimuth angle turns about body z (FRD down; FLU up: the sign flips).
-                let a = if enu { -st.angle_rad } else { st.angle_rad };
-                transforms.push(TransformStamped {
-                    header: body_h.clone(),
-                    child_frame_id: format!(
-                        "{}thruster_{}{}",
-                        f.prefix,
-                        t.name,
-                        if enu { "" } else { "_frd" }
-                    ),
-                    transform: Transform {
-                        translation: fr.body_vec(&t.position_frd_m),
-                        rotation: Quaternion {
-                            x: 0.0,
-                            y: 0.0,
-                            z: (a / 2.0).sin(),
-                            w: (a / 2.0).cos(),
-                        },
-                    },
-                });
+    fn send(&self, msg: OutMsg) {
+        if matches!(self.settings.mode, Mode::Paced { .. }) {
+            if self.out.try_send(msg).is_err() {
+                self.failures.fetch_add(1, Ordering::Relaxed);
             }
-            publish(tf, TFMessage { transforms }, fails);
+        } else {
+            let _ = self.out.send(msg);
         }
     }
 
@@ -1424,7 +1504,17 @@ impl Loop {
             ),
             ("watchdog_trips", stats.watchdog_trips.to_string()),
             ("lockstep_timeouts", stats.lockstep_timeouts.to_string()),
-            ("publish_failures", stats.publish_failures.to_string()),
+            (
+                "publish_failures",
+                self.failures.load(Ordering::Relaxed).to_string(),
+            ),
+            (
+                "max_publish_us",
+                format!(
+                    "{:.1}",
+                    f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
+                ),
+            ),
         ];
         let report = Report {
             node: &self.fqn,
@@ -1433,7 +1523,7 @@ impl Loop {
             values,
             warn,
         };
-        let _ = self.pubs.diagnostics.publish(report.to_msg());
+        self.send(OutMsg::Diagnostics(report.to_msg()));
         *last = (Instant::now(), tick);
     }
 }

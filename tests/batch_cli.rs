@@ -56,17 +56,22 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
         }
     }
     for c in [
-        "current_N",
-        "current_E",
-        "current_D",
-        "wind_N",
-        "wind_E",
-        "wind_D",
+        "current_vel_N",
+        "current_vel_E",
+        "current_vel_D",
+        "wind_vel_N",
+        "wind_vel_E",
+        "wind_vel_D",
         "wave_elevation",
     ] {
         expected.push(c.to_string());
     }
     assert_eq!(header, expected);
+    // Every column name is unique (a load's yaw moment `wind_N` is not the wind's north velocity).
+    let mut unique = header.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), header.len());
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();

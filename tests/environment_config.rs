@@ -355,9 +355,23 @@ fn parameters_can_be_listed_and_set_by_dotted_name() {
         old.sample(i as f64, &Vector6::zeros(), &Vector6::zeros());
     }
     let mut new = build(FULL, 3).unwrap();
-    new.carry_state_from(&old);
+    new.keep_unchanged_sources(&old, true, true);
     let (a, b) = (old.current().unwrap(), new.current().unwrap());
     assert_eq!(a.speed.value(), b.speed.value());
+    // ... and goes on from there: both sample the same next value.
+    let t = 100.0;
+    let z = Vector6::zeros();
+    assert_eq!(
+        old.sample(t, &z, &z).current_ned_mps,
+        new.sample(t, &z, &z).current_ned_mps
+    );
+    // A changed section is not carried over: the new model starts from its new value.
+    let mut fresh = build(FULL, 3).unwrap();
+    fresh.keep_unchanged_sources(&old, true, false);
+    assert_ne!(
+        fresh.current().unwrap().speed.value(),
+        old.current().unwrap().speed.value()
+    );
 }
 
 /// The YAML examples in `config::environment`'s documentation (copied into the README).

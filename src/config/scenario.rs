@@ -538,6 +538,24 @@ impl Scenario {
         )
     }
 
+    /// The environment after a change from `old_cfg` to `new_cfg` at run time (a ROS
+    /// parameter, a timeline event): built anew, but the wind and current models whose
+    /// section did not change are kept from `old` with their random processes' state.
+    pub fn rebuild_environment(
+        &self,
+        old_cfg: &EnvironmentConfig,
+        new_cfg: &EnvironmentConfig,
+        old: &Environment,
+    ) -> Result<Environment, ConfigError> {
+        let mut env = self.build_environment(new_cfg)?;
+        env.keep_unchanged_sources(
+            old,
+            old_cfg.wind == new_cfg.wind,
+            old_cfg.current == new_cfg.current,
+        );
+        Ok(env)
+    }
+
     /// The initial state: eta and nu from `initial`, shaft speeds as given.
     pub fn initial_state(&self) -> State {
         let e = &self.initial.eta;

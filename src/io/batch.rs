@@ -23,8 +23,8 @@
 //!   the thrusters plus the direct tau command; `environment` = wind + waves + drift +
 //!   current. Loads are those that drove the step ending at `t` (sampled at its start,
 //!   t - h); on the first row (t = 0, before any step) they are 0.
-//! - `current_N, current_E, current_D`: current velocity in NED (the way the water
-//!   moves), m/s; `wind_N, wind_E, wind_D`: wind velocity in NED (the way the air
+//! - `current_vel_N, current_vel_E, current_vel_D`: current velocity in NED (the way the
+//!   water moves), m/s; `wind_vel_N, wind_vel_E, wind_vel_D`: wind velocity in NED (the way the air
 //!   moves), m/s; `wave_elevation`: wave elevation at the craft, m, positive up.
 
 use std::io::Write;
@@ -186,12 +186,12 @@ pub fn header(sim: &Simulator) -> String {
         }
     }
     for c in [
-        "current_N",
-        "current_E",
-        "current_D",
-        "wind_N",
-        "wind_E",
-        "wind_D",
+        "current_vel_N",
+        "current_vel_E",
+        "current_vel_D",
+        "wind_vel_N",
+        "wind_vel_E",
+        "wind_vel_D",
         "wave_elevation",
     ] {
         cols.push(c.to_string());

@@ -106,14 +106,23 @@ impl Timeline {
                 sim.set_thruster_failed(j, false);
             }
             if let Some(cfg) = &ev.environment {
-                let env = scenario.build_environment(cfg).map_err(|e| {
-                    ConfigError::new(
-                        &e.file,
-                        e.line,
-                        &ev.key_path,
-                        format!("at t = {} s: {}", ev.at_s, e.message),
-                    )
-                })?;
+                // The configuration in force before this event: the last earlier event's
+                // environment, else the scenario's. Sources it leaves unchanged keep their state.
+                let before = self.events[..self.next]
+                    .iter()
+                    .rev()
+                    .find_map(|e| e.environment.as_ref())
+                    .unwrap_or(&scenario.environment);
+                let env = scenario
+                    .rebuild_environment(before, cfg, sim.environment())
+                    .map_err(|e| {
+                        ConfigError::new(
+                            &e.file,
+                            e.line,
+                            &ev.key_path,
+                            format!("at t = {} s: {}", ev.at_s, e.message),
+                        )
+                    })?;
                 sim.replace_environment(env);
             }
             self.next += 1;

@@ -159,7 +159,7 @@ impl SimHost for ScenarioHost {
         cfg.set_parameter(name, v)?;
         let env = self
             .scenario
-            .build_environment(&cfg)
+            .rebuild_environment(&self.environment, &cfg, self.sim.environment())
             .map_err(|e| format!("{}: {}", e.key_path, e.message))?;
         self.environment = cfg;
         self.sim.replace_environment(env);

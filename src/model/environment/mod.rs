@@ -114,21 +114,22 @@ impl Environment {
         self.current_load.is_none()
     }
 
-    /// Keep the random processes' states (current, wind direction) of `old` when this
-    /// environment replaces it (e.g. a parameter changed at run time). Waves and gusts are
-    /// functions of (seed, configuration, time) and need nothing carried.
-    pub fn carry_state_from(&mut self, old: &Environment) {
-        if let (Some(new), Some(old)) = (self.current.as_mut(), old.current.as_ref()) {
-            new.speed.set_value(old.speed.value());
-            new.direction_to.set_value(old.direction_to.value());
-            if let (Some(a), Some(b)) = (new.angle_of_attack.as_mut(), &old.angle_of_attack) {
-                a.set_value(b.value());
-            }
+    /// Keep `old`'s unchanged sources when this environment replaces it (a parameter or a
+    /// timeline event changed another part of the configuration): the unchanged wind and
+    /// current models are taken over whole, with their random processes' state, generator
+    /// and clock, so a change of the wave height does not restart the Gauss-Markov current.
+    /// Waves and gusts are functions of (seed, configuration, time): rebuilt, they continue.
+    pub fn keep_unchanged_sources(
+        &mut self,
+        old: &Environment,
+        wind_unchanged: bool,
+        current_unchanged: bool,
+    ) {
+        if wind_unchanged {
+            self.wind = old.wind.clone();
         }
-        if let (Some(new), Some(old)) = (self.wind.as_mut(), old.wind.as_ref()) {
-            if let Some(v) = old.wander_value() {
-                new.set_wander_value(v);
-            }
+        if current_unchanged {
+            self.current = old.current.clone();
         }
     }
 

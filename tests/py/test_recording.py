@@ -118,11 +118,10 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
         if not stamps:
             continue
         if topic == "/diagnostics":
-            # Published once a second of wall time, stamped with the simulation tick it is
-            # sent at (100 Hz), which need not be a published (50 Hz) tick: on the tick grid,
-            # within the run, increasing. (Reported: /clock-equal stamps would be cleaner.)
-            assert all(s % (1_000_000_000 // RATE_HZ) == 0 for s in stamps)
-            assert all(clock[0] - TICK_NS <= s <= clock[-1] for s in stamps)
+            # Published once a second of wall time, stamped with the last published tick:
+            # a /clock value (one before the first recorded tick may precede the recording).
+            assert all(s in clock_set for s in stamps if s >= clock[0]), f"/diagnostics: {stamps}"
+            assert all(s % TICK_NS == 0 and clock[0] - TICK_NS <= s <= clock[-1] for s in stamps)
             assert stamps == sorted(stamps)
             continue
         assert all(s in clock_set for s in stamps), f"{topic}: stamps not on /clock: {[s for s in stamps if s not in clock_set][:5]}, clock {clock[:3]}..{clock[-3:]}"

@@ -1516,9 +1516,11 @@ impl Loop {
                 ),
             ),
         ];
+        // Stamped with the last published tick, so that the stamp is a /clock value.
+        let published = tick - tick % self.plan.publish_every;
         let report = Report {
             node: &self.fqn,
-            stamp: self.stamp(epoch_ns, tick, step_ns),
+            stamp: self.stamp(epoch_ns, published, step_ns),
             fault,
             values,
             warn,

@@ -13,7 +13,7 @@ simulation:
 ros:
   namespace: /otter
   publish_rate_hz: 20        # the controller's rate: it answers every published tick
-vessel: otter                # starts at rest at the origin, heading North
+vessel: otter_consistent            # starts at rest at the origin, heading North
 environment:
   waves:
     spectrum: jonswap

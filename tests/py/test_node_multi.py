@@ -95,7 +95,10 @@ def test_check_accepts_good_files_and_refuses_bad_ones_with_the_reason(tmp_path)
     r = _run(["run", str(good), "--ros-args", "--bogus"])
     assert r.returncode == 2 and "unknown argument" in r.stderr
     r = _run(["run", str(good), "--ros-args", "-p", "environment.nope:=3"], env={"ROS_DOMAIN_ID": str(next_domain())})
-    assert r.returncode != 0 and "environment.nope" in r.stderr
+    assert r.returncode == 2 and "environment.nope" in r.stderr
+    # A bad value is refused like the file's, by `check` too, before any DDS participant exists.
+    r = _run(["check", str(good), "--ros-args", "-p", "environment.current.speed_mps:=-0.5"])
+    assert r.returncode == 2 and "environment.current.speed_mps" in r.stderr, r.stderr
 
 
 def test_default_scenario_runs_with_no_arguments():

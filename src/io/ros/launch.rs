@@ -4,7 +4,8 @@
 use std::path::Path;
 use std::time::Duration;
 
-use super::args::RosArgs;
+use super::args::{resolve_params, RosArgs};
+use super::host::SimHost;
 use super::node::{Mode, NodeSettings, Plan};
 use super::sim_host::ScenarioHost;
 use crate::config::scenario::{Mode as ScenarioMode, Scenario};
@@ -63,7 +64,23 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         scenario.timeline.len(),
         plan.describe()
     );
-    let host = ScenarioHost::new(scenario)?;
+    let origin = scenario.origin.clone();
+    let mut host = ScenarioHost::new(scenario)?;
+    // `-p` and `--params-file` values are applied (and so validated) here, before any DDS
+    // participant exists: a bad one refuses to start with nothing on the network.
+    let refused = |m: String| ConfigError::new("--ros-args", None, "", m);
+    for (name, value) in resolve_params(
+        &settings.args.params,
+        &plan.names.fully_qualified(),
+        &plan.names.node_name,
+    )
+    .map_err(refused)?
+    {
+        if name != "use_sim_time" {
+            host.set_parameter(&name, &value)
+                .map_err(|e| refused(format!("-p {name} (scenario {origin}): {e}")))?;
+        }
+    }
     Ok(Loaded {
         host,
         settings,

@@ -1128,6 +1128,7 @@ impl Loop {
         } else {
             0
         };
+        // The environment parameters were applied (and validated) by `launch::load`.
         for (name, value) in crate::io::ros::args::resolve_params(
             &self.settings.args.params,
             &self.fqn,
@@ -1135,11 +1136,7 @@ impl Loop {
         )? {
             if name == "use_sim_time" {
                 self.use_sim_time = matches!(value, ParameterValue::Boolean(true));
-                continue;
             }
-            self.host
-                .set_parameter(&name, &value)
-                .map_err(|e| format!("--ros-args -p {name}: {e}"))?;
         }
         self.refresh_params();
 

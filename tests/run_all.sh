@@ -6,6 +6,11 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
 
+# The network namespace needs `ip` (iproute2); install it where a fresh machine lacks it.
+if ! command -v ip >/dev/null 2>&1; then
+  apt-get update -qq && apt-get install -y -qq iproute2
+fi
+
 venv="${VESSEL_SIM_VENV:-$repo/.venv}"
 if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"

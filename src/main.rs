@@ -11,7 +11,9 @@ const USAGE: &str = "\
 usage: vessel-sim [run] [SCENARIO.yaml] [--ros-args ...]   run the ROS 2 node (default scenario if none)
        vessel-sim check SCENARIO.yaml [--ros-args ...]     validate a scenario and print what would run
        vessel-sim batch ...                                headless run to CSV
-ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --params-file FILE";
+ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --params-file FILE
+               --log-level LEVEL
+";
 
 fn main() {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -49,6 +51,10 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
         std::env::set_var("RUST_LOG", "info");
     }
     env_logger_init();
+    if rest.iter().any(|a| a == "-h" || a == "--help") {
+        println!("{USAGE}");
+        return 0;
+    }
     if rest.len() > 1 || rest.first().is_some_and(|a| a.starts_with('-')) {
         eprintln!("vessel-sim: unexpected arguments {rest:?}\n{USAGE}");
         return 2;

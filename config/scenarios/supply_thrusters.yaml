@@ -4,6 +4,8 @@ simulation:
   rate_hz: 20
   mode: realtime
   duration_s: 300
+ros:
+  publish_rate_hz: 10    # must divide simulation.rate_hz
 vessel: supply
 commands:
   thruster_speed: {main_port: 8.0, main_starboard: 8.0}    # rad/s

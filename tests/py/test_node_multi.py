@@ -113,3 +113,14 @@ def test_default_scenario_runs_with_no_arguments():
         assert abs(stamp_ns(got[-1].header.stamp) * 1e-9 - time.time()) < 5.0
     finally:
         node.stop()
+
+
+def test_every_shipped_scenario_passes_check():
+    """Each scenario in the repo runs as a node too (ROS settings included), not only in batch."""
+    from conftest import REPO
+
+    files = sorted((REPO / "config" / "scenarios").glob("*.yaml")) + sorted((REPO / "examples" / "scenarios").glob("*.yaml"))
+    assert len(files) >= 7
+    for f in files:
+        r = _run(["check", str(f)])
+        assert r.returncode == 0 and r.stdout.strip().endswith("ok"), f"{f.name}: {r.stderr}"

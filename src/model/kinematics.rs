@@ -23,27 +23,45 @@ pub fn h_matrix(r: &Vector3) -> Matrix6 {
 /// R = Rz(psi) Ry(theta) Rx(phi): BODY -> NED rotation (zyx Euler angles, rad).
 #[inline]
 pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Matrix3 {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (spsi, cpsi) = psi.sin_cos();
-    Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    )
+    rotation_from(phi.sin_cos(), theta.sin_cos(), psi.sin_cos())
 }
 
 /// T(Theta): Euler-angle rates from BODY angular velocity, singular at theta = +-90 deg.
 #[inline]
 pub fn t_zyx(phi: f64, theta: f64) -> Matrix3 {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    t_from(phi.sin_cos(), theta.sin_cos())
+}
+
+/// R(Theta) and T(Theta) from one evaluation of the sines and cosines.
+#[inline]
+pub fn rotation_and_t_zyx(phi: f64, theta: f64, psi: f64) -> (Matrix3, Matrix3) {
+    let (phi, theta) = (phi.sin_cos(), theta.sin_cos());
+    (rotation_from(phi, theta, psi.sin_cos()), t_from(phi, theta))
+}
+
+/// R from (sin, cos) of phi, theta, psi.
+#[inline]
+fn rotation_from(
+    (sphi, cphi): (f64, f64),
+    (sth, cth): (f64, f64),
+    (spsi, cpsi): (f64, f64),
+) -> Matrix3 {
+    Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    )
+}
+
+/// T from (sin, cos) of phi and theta.
+#[inline]
+fn t_from((sphi, cphi): (f64, f64), (sth, cth): (f64, f64)) -> Matrix3 {
     let tth = sth / cth;
     Matrix3::new(
         1.0,
@@ -56,38 +74,6 @@ pub fn t_zyx(phi: f64, theta: f64) -> Matrix3 {
         sphi / cth,
         cphi / cth,
     )
-}
-
-/// R(Theta) and T(Theta) from one evaluation of the sines and cosines.
-#[inline]
-pub fn rotation_and_t_zyx(phi: f64, theta: f64, psi: f64) -> (Matrix3, Matrix3) {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (spsi, cpsi) = psi.sin_cos();
-    let r = Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    );
-    let tth = sth / cth;
-    let t = Matrix3::new(
-        1.0,
-        sphi * tth,
-        cphi * tth,
-        0.0,
-        cphi,
-        -sphi,
-        0.0,
-        sphi / cth,
-        cphi / cth,
-    );
-    (r, t)
 }
 
 /// J(eta) = blockdiag(R, T), eq. (1).

@@ -5,13 +5,16 @@
 //! the current where it flows TO, degrees clockwise from North. NED world, FRD body.
 //! Every check below flips if one of those conventions (or a BODY/NED rotation) flips.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::io::batch;
 use vessel_sim::model::simulator::{Commands, Simulator, State};
 use vessel_sim::model::vessel::Restoring;
 use vessel_sim::model::Vector6;
+
+mod shared_data;
+use shared_data::shared_dir;
 
 const RHO_WATER: f64 = 1025.0;
 const G: f64 = 9.81;
@@ -221,20 +224,6 @@ fn a_free_vessel_is_carried_toward_where_the_current_flows() {
 
 // ---------------------------------------------------------------------------------------
 // 3. Second-order drift: FROM direction of the waves; drift pushes along the travel.
-
-/// The shared reference data folder: `VESSEL_SIM_SHARED`, else `<repo>/../shared`, else
-/// `/work/shared`.
-fn shared_dir() -> PathBuf {
-    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
-        return PathBuf::from(p);
-    }
-    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if beside.is_dir() {
-        beside
-    } else {
-        PathBuf::from("/work/shared")
-    }
-}
 
 /// MSS's supply-vessel mean drift table (reference copy): F2[dof][freq][heading] in N/m^2,
 /// frequencies (rad/s) and headings (rad, 0 = following, pi = head sea).

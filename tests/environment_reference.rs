@@ -2,7 +2,6 @@
 //! wave spectra, Blendermann and Isherwood wind coefficients and loads, encounter frequency.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
 use vessel_sim::config::environment::{
     build_environment, EnvironmentConfig, VesselWindConfig, WindConfig,
@@ -14,16 +13,8 @@ use vessel_sim::model::environment::wind_coefficients::{
 };
 use vessel_sim::model::Vector6;
 
-fn shared() -> PathBuf {
-    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
-        return PathBuf::from(p);
-    }
-    let beside = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if beside.join("data").is_dir() {
-        return beside;
-    }
-    PathBuf::from("/work/shared")
-}
+mod shared_data;
+use shared_data::shared_dir as shared;
 
 /// (header, rows) of a CSV file in shared/data/fossen.
 fn csv(name: &str) -> (Vec<String>, Vec<Vec<String>>) {

@@ -1,21 +1,11 @@
 //! Shared helpers of the dynamics tests: where ../shared/data is, JSON matrices.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
-
 use vessel_sim::model::{Matrix3, Matrix6, Vector6};
 
-/// `VESSEL_SIM_SHARED` if set, else `<repo>/../shared`, else `/work/shared`.
-pub fn shared_dir() -> PathBuf {
-    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
-        return PathBuf::from(p);
-    }
-    let beside = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if beside.join("data").is_dir() {
-        return beside;
-    }
-    PathBuf::from("/work/shared")
-}
+#[path = "../shared_data/mod.rs"]
+mod shared_data;
+pub use shared_data::shared_dir;
 
 pub fn fossen_json(name: &str) -> serde_json::Value {
     let path = shared_dir().join("data/fossen").join(name);

@@ -4,17 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-/// The shared/ folder: `VESSEL_SIM_SHARED`, else `<repo>/../shared`, else `/work/shared`.
-pub fn shared_dir() -> PathBuf {
-    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
-        return PathBuf::from(p);
-    }
-    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if beside.join("data").is_dir() {
-        return beside;
-    }
-    PathBuf::from("/work/shared")
-}
+#[path = "../shared_data/mod.rs"]
+mod shared_data;
+pub use shared_data::shared_dir;
 
 pub fn raos_dir() -> PathBuf {
     shared_dir().join("data/raos")

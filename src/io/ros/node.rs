@@ -625,134 +625,116 @@ fn spawn_parameter_services(
         .map_err(|e| format!("/parameter_events: {e:?}"))?;
     let fqn = names.fully_qualified();
 
-    let s = srv!(
-        rcl::GetParametersRequest,
-        rcl::GetParametersResponse,
-        "get_parameters",
-        "GetParameters"
+    // The four read-only services answer from the parameter table.
+    serve_from_table(
+        runtime,
+        srv!(
+            rcl::GetParametersRequest,
+            rcl::GetParametersResponse,
+            "get_parameters",
+            "GetParameters"
+        ),
+        table.clone(),
+        |req, g| rcl::GetParametersResponse {
+            values: req
+                .names
+                .iter()
+                .map(|n| {
+                    g.iter()
+                        .find(|(k, _)| k == n)
+                        .map(|(_, v)| v.clone())
+                        .unwrap_or(ParameterValue::NotSet)
+                })
+                .map(raw::ParameterValue::from)
+                .collect(),
+        },
     );
-    let t = table.clone();
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else {
-                continue;
-            };
-            let values = {
-                let g = t.lock().unwrap();
-                req.names
-                    .iter()
-                    .map(|n| {
-                        g.iter()
-                            .find(|(k, _)| k == n)
-                            .map(|(_, v)| v.clone())
-                            .unwrap_or(ParameterValue::NotSet)
-                    })
-                    .map(raw::ParameterValue::from)
-                    .collect()
-            };
-            let _ = s
-                .async_send_response(id, rcl::GetParametersResponse { values })
-                .await;
-        }
-    });
-    let s = srv!(
-        rcl::GetParameterTypesRequest,
-        rcl::GetParameterTypesResponse,
-        "get_parameter_types",
-        "GetParameterTypes"
+    serve_from_table(
+        runtime,
+        srv!(
+            rcl::GetParameterTypesRequest,
+            rcl::GetParameterTypesResponse,
+            "get_parameter_types",
+            "GetParameterTypes"
+        ),
+        table.clone(),
+        |req, g| rcl::GetParameterTypesResponse {
+            values: req
+                .names
+                .iter()
+                .map(|n| {
+                    g.iter()
+                        .find(|(k, _)| k == n)
+                        .map(|(_, v)| ParameterValue::to_parameter_type_raw(v))
+                        .unwrap_or(0)
+                })
+                .collect(),
+        },
     );
-    let t = table.clone();
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else {
-                continue;
-            };
-            let values = {
-                let g = t.lock().unwrap();
-                req.names
-                    .iter()
-                    .map(|n| {
-                        g.iter()
-                            .find(|(k, _)| k == n)
-                            .map(|(_, v)| ParameterValue::to_parameter_type_raw(v))
-                            .unwrap_or(0)
-                    })
-                    .collect()
-            };
-            let _ = s
-                .async_send_response(id, rcl::GetParameterTypesResponse { values })
-                .await;
-        }
-    });
-    let s = srv!(
-        rcl::ListParametersRequest,
-        rcl::ListParametersResponse,
-        "list_parameters",
-        "ListParameters"
+    serve_from_table(
+        runtime,
+        srv!(
+            rcl::ListParametersRequest,
+            rcl::ListParametersResponse,
+            "list_parameters",
+            "ListParameters"
+        ),
+        table.clone(),
+        |req, g| {
+            let names: Vec<String> = g
+                .iter()
+                .map(|(k, _)| k.clone())
+                .filter(|k| {
+                    req.prefixes.is_empty()
+                        || req
+                            .prefixes
+                            .iter()
+                            .any(|p| k == p || k.starts_with(&format!("{p}.")))
+                })
+                .collect();
+            let mut prefixes: Vec<String> = names
+                .iter()
+                .filter_map(|k| k.rsplit_once('.').map(|(p, _)| p.to_string()))
+                .collect();
+            prefixes.dedup();
+            rcl::ListParametersResponse {
+                result: rcl::ListParametersResult { names, prefixes },
+            }
+        },
     );
-    let t = table.clone();
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else {
-                continue;
-            };
-            let result = {
-                let g = t.lock().unwrap();
-                let names: Vec<String> = g
-                    .iter()
-                    .map(|(k, _)| k.clone())
-                    .filter(|k| {
-                        req.prefixes.is_empty()
-                            || req
-                                .prefixes
-                                .iter()
-                                .any(|p| k == p || k.starts_with(&format!("{p}.")))
-                    })
-                    .collect();
-                let mut prefixes: Vec<String> = names
-                    .iter()
-                    .filter_map(|k| k.rsplit_once('.').map(|(p, _)| p.to_string()))
-                    .collect();
-                prefixes.dedup();
-                rcl::ListParametersResult { names, prefixes }
-            };
-            let _ = s
-                .async_send_response(id, rcl::ListParametersResponse { result })
-                .await;
+    serve_from_table(
+        runtime,
+        srv!(
+            rcl::DescribeParametersRequest,
+            rcl::DescribeParametersResponse,
+            "describe_parameters",
+            "DescribeParameters"
+        ),
+        table,
+        |req, g| {
+            rcl::DescribeParametersResponse {
+            values: req
+                .names
+                .iter()
+                .map(|n| match g.iter().find(|(k, _)| k == n) {
+                    Some((k, v)) => {
+                        let mut d = ros2_client::parameters::ParameterDescriptor::from_value(k, v);
+                        d.description = if k == "use_sim_time" {
+                            "ROS convention; this node is the clock and always stamps from simulation time".into()
+                        } else {
+                            "scenario environment field; validated like the scenario file".into()
+                        };
+                        d.dynamic_typing = v.to_parameter_type() == ros2_client::parameters::ParameterType::Double;
+                        raw::ParameterDescriptor::from(d)
+                    }
+                    None => raw::ParameterDescriptor::from(
+                        ros2_client::parameters::ParameterDescriptor::unknown(n),
+                    ),
+                })
+                .collect(),
         }
-    });
-    let s = srv!(
-        rcl::DescribeParametersRequest,
-        rcl::DescribeParametersResponse,
-        "describe_parameters",
-        "DescribeParameters"
+        },
     );
-    let t = table.clone();
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else { continue };
-            let values = {
-                let g = t.lock().unwrap();
-                req.names
-                    .iter()
-                    .map(|n| match g.iter().find(|(k, _)| k == n) {
-                        Some((k, v)) => {
-                            let mut d = ros2_client::parameters::ParameterDescriptor::from_value(k, v);
-                            d.description = if k == "use_sim_time" {
-                                "ROS convention; this node is the clock and always stamps from simulation time".into()
-                            } else {
-                                "scenario environment field; validated like the scenario file".into()
-                            };
-                            d.dynamic_typing = v.to_parameter_type() == ros2_client::parameters::ParameterType::Double;
-                            raw::ParameterDescriptor::from(d)
-                        }
-                        None => raw::ParameterDescriptor::from(ros2_client::parameters::ParameterDescriptor::unknown(n)),
-                    })
-                    .collect()
-            };
-            let _ = s.async_send_response(id, rcl::DescribeParametersResponse { values }).await;
-        }
-    });
     let s = srv!(
         rcl::SetParametersRequest,
         rcl::SetParametersResponse,
@@ -807,6 +789,28 @@ fn spawn_parameter_services(
         }
     });
     Ok(())
+}
+
+/// Serve `server` until the runtime stops, answering each request from the parameter
+/// table (locked only while `answer` runs, never across an await).
+fn serve_from_table<Req, Resp>(
+    runtime: &tokio::runtime::Runtime,
+    server: ros2_client::Server<Req, Resp>,
+    table: ParamTable,
+    answer: impl Fn(&Req, &[(String, ParameterValue)]) -> Resp + Send + 'static,
+) where
+    Req: ros2_client::message::Message + Clone + Send + Sync + 'static,
+    Resp: ros2_client::message::Message + Send + Sync + 'static,
+{
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = server.async_receive_request().await else {
+                continue;
+            };
+            let response = answer(&req, &table.lock().unwrap());
+            let _ = server.async_send_response(id, response).await;
+        }
+    });
 }
 
 /// What the loop hands to the publisher thread, in order.

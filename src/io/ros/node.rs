@@ -216,6 +216,10 @@ enum Control {
 
 type ParamTable = Arc<Mutex<Vec<(String, ParameterValue)>>>;
 
+/// How long the writers outlive the loop at exit when remote readers are matched: one slow
+/// heartbeat period of RustDDS (1 s), then time for the reader's ACKNACK and the repair.
+const EXIT_LINGER: Duration = Duration::from_millis(1500);
+
 fn topic_name(s: &str) -> Result<Name, String> {
     Name::parse(s).map_err(|e| format!("bad topic name {s}: {e:?}"))
 }
@@ -234,17 +238,24 @@ struct Pubs {
     diagnostics: Publisher<DiagnosticArray>,
 }
 
+/// A publisher on `name` (resolved in the node's namespace and remaps); its full name goes
+/// into `published`, for the exit linger's check for remote readers.
 fn publisher<M: RosMsg + Serialize>(
     node: &mut Node,
     names: &Names,
     name: &str,
     qos: &QosProfile,
+    published: &mut Vec<String>,
 ) -> Result<Publisher<M>, String> {
+    let full = names.resolve(name);
     let t = node
-        .create_topic(&topic_name(&names.resolve(name))?, M::type_name(), qos)
+        .create_topic(&topic_name(&full)?, M::type_name(), qos)
         .map_err(|e| format!("topic {name}: {e:?}"))?;
-    node.create_publisher(&t, None)
-        .map_err(|e| format!("publisher {name}: {e:?}"))
+    let p = node
+        .create_publisher(&t, None)
+        .map_err(|e| format!("publisher {name}: {e:?}"))?;
+    published.push(full);
+    Ok(p)
 }
 
 fn publish<M: Serialize>(p: &Publisher<M>, m: M, fails: &mut u64) {
@@ -294,34 +305,59 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     let thrusters = host.thrusters();
     let frames = Frames::new(settings.ros.frames);
 
+    let mut published = Vec::new();
     let pubs = Pubs {
-        clock: publisher(&mut node, &names, "/clock", &qos)?,
-        odom: publisher(&mut node, &names, "odom", &qos)?,
-        pose: publisher(&mut node, &names, "pose", &qos)?,
-        twist: publisher(&mut node, &names, "twist", &qos)?,
-        accel: publisher(&mut node, &names, "accel", &qos)?,
+        clock: publisher(&mut node, &names, "/clock", &qos, &mut published)?,
+        odom: publisher(&mut node, &names, "odom", &qos, &mut published)?,
+        pose: publisher(&mut node, &names, "pose", &qos, &mut published)?,
+        twist: publisher(&mut node, &names, "twist", &qos, &mut published)?,
+        accel: publisher(&mut node, &names, "accel", &qos, &mut published)?,
         wrenches: {
             let mut v = Vec::new();
             for w in ["wind", "waves", "drift", "current", "thrust", "environment"] {
                 v.push((
                     w,
-                    publisher(&mut node, &names, &format!("wrench/{w}"), &qos)?,
+                    publisher(
+                        &mut node,
+                        &names,
+                        &format!("wrench/{w}"),
+                        &qos,
+                        &mut published,
+                    )?,
                 ));
             }
             v
         },
-        wind: publisher(&mut node, &names, "environment/wind", &qos)?,
-        current: publisher(&mut node, &names, "environment/current", &qos)?,
-        elevation: publisher(&mut node, &names, "environment/wave_elevation", &qos)?,
+        wind: publisher(&mut node, &names, "environment/wind", &qos, &mut published)?,
+        current: publisher(
+            &mut node,
+            &names,
+            "environment/current",
+            &qos,
+            &mut published,
+        )?,
+        elevation: publisher(
+            &mut node,
+            &names,
+            "environment/wave_elevation",
+            &qos,
+            &mut published,
+        )?,
         tf: if settings.ros.publish_tf {
-            Some(publisher(&mut node, &names, "/tf", &qos)?)
+            Some(publisher(&mut node, &names, "/tf", &qos, &mut published)?)
         } else {
             None
         },
-        diagnostics: publisher(&mut node, &names, "/diagnostics", &qos)?,
+        diagnostics: publisher(&mut node, &names, "/diagnostics", &qos, &mut published)?,
     };
     let tf_static_pub: Option<Publisher<TFMessage>> = if settings.ros.publish_tf {
-        Some(publisher(&mut node, &names, "/tf_static", &tf_static())?)
+        Some(publisher(
+            &mut node,
+            &names,
+            "/tf_static",
+            &tf_static(),
+            &mut published,
+        )?)
     } else {
         None
     };
@@ -589,7 +625,16 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         .join()
         .map_err(|_| "the simulation loop panicked".to_string())?;
     // The loop dropped its sender: the publisher drains what is queued and ends.
-    let _ = publisher_thread.join();
+    let outbox = publisher_thread.join();
+    // The last tick's samples are written, but RustDDS sends them later from its event loop,
+    // and drops what a removed writer has not sent (a recorder missed the last tick in 2 of 4
+    // runs on a loaded machine). A datagram lost on the way is repaired only after the
+    // writer's next heartbeat (every 1 s once its readers look caught up). So the writers
+    // outlive the loop by that much whenever anyone listens.
+    if published.iter().any(|t| node.subscription_count(t) > 0) {
+        std::thread::sleep(EXIT_LINGER);
+    }
+    drop(outbox);
     drop(node);
     runtime.shutdown_timeout(Duration::from_millis(200));
     result
@@ -834,7 +879,9 @@ struct Outbox {
 }
 
 impl Outbox {
-    fn run(self, rx: mpsc::Receiver<OutMsg>) {
+    /// Publishes until the loop hangs up; hands the writers back, so that the caller decides
+    /// when they go (see EXIT_LINGER).
+    fn run(self, rx: mpsc::Receiver<OutMsg>) -> Self {
         while let Ok(m) = rx.recv() {
             match m {
                 OutMsg::Static(stamp) => self.publish_static(stamp),
@@ -852,6 +899,7 @@ impl Outbox {
                 }
             }
         }
+        self
     }
 
     fn publish_static(&self, stamp: Time) {
@@ -881,7 +929,6 @@ impl Outbox {
                 },
             },
         ];
-        let _ = enu;
         // Azimuth thrusters turn: their frames go on /tf with each state instead.
         for t in self.thrusters.iter().filter(|t| !t.azimuth) {
             let suffix = if enu { "" } else { "_frd" };

@@ -32,10 +32,11 @@ fn events_apply_in_time_order_and_wrenches_expire() {
     let mut sim = s.build_simulator().unwrap();
     let mut tl = Timeline::new(&s);
     let mut c = s.initial_commands();
+    let mut env = s.environment.clone();
     let mut log = Vec::new();
     while sim.time_s() < 6.0 - 1e-9 {
         let t = sim.time_s();
-        tl.apply(t, &mut c, &mut sim, &s).unwrap();
+        tl.apply(t, &mut c, &mut sim, &mut env, &s).unwrap();
         sim.step(&c).unwrap();
         log.push((
             t,

@@ -38,7 +38,9 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
-use super::environment::{build_environment_with_current_load, EnvironmentConfig};
+use super::environment::{
+    build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
+};
 use super::error::{parse_value, parse_yaml};
 use super::rao_files::load_vessel_raos;
 use super::ros::RosConfig;
@@ -221,8 +223,35 @@ pub struct EventConfig {
     pub current: Option<serde_yaml::Value>,
 }
 
+/// The environment sections a timeline event replaces, each a whole section as written
+/// (validated when the scenario is read). Applied to the environment in force at the
+/// event's time, so a change made since (a ROS parameter) survives in the other sections.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EnvironmentChange {
+    pub wind: Option<WindConfig>,
+    pub waves: Option<WavesConfig>,
+    pub current: Option<CurrentConfig>,
+}
+
+impl EnvironmentChange {
+    /// `in_force` with this event's sections replaced.
+    pub fn applied_to(&self, in_force: &EnvironmentConfig) -> EnvironmentConfig {
+        let mut cfg = in_force.clone();
+        if self.wind.is_some() {
+            cfg.wind.clone_from(&self.wind);
+        }
+        if self.waves.is_some() {
+            cfg.waves.clone_from(&self.waves);
+        }
+        if self.current.is_some() {
+            cfg.current.clone_from(&self.current);
+        }
+        cfg
+    }
+}
+
 /// A validated timeline event: thruster names resolved to indices, angles in radians,
-/// environment changes resolved to the full environment config after the event.
+/// environment sections parsed.
 #[derive(Clone, Debug)]
 pub struct TimelineEvent {
     pub at_s: f64,
@@ -233,7 +262,7 @@ pub struct TimelineEvent {
     pub wrench: Option<(Vector6, f64)>,
     pub fail_thrusters: Vec<usize>,
     pub restore_thrusters: Vec<usize>,
-    pub environment: Option<EnvironmentConfig>,
+    pub environment: Option<EnvironmentChange>,
     /// Key path of the event in the scenario file (`timeline[3]`), for errors.
     pub key_path: String,
 }
@@ -441,21 +470,18 @@ impl Scenario {
                 e.restore_thrusters
                     .push(index(&format!("{p}.restore_thrusters[{k}]"), name)?);
             }
-            let mut env_changed = false;
             for (key, val) in [
                 ("wind", &ev.wind),
                 ("waves", &ev.waves),
                 ("current", &ev.current),
             ] {
-                if let Some(v) = val {
-                    if let serde_yaml::Value::Mapping(m) = &mut running_env {
-                        m.insert(serde_yaml::Value::String(key.into()), v.clone());
-                    }
-                    env_changed = true;
+                if let (Some(v), serde_yaml::Value::Mapping(m)) = (val, &mut running_env) {
+                    m.insert(serde_yaml::Value::String(key.into()), v.clone());
                 }
             }
-            if env_changed {
-                // Errors are reported at the event, where the new value was written.
+            if ev.wind.is_some() || ev.waves.is_some() || ev.current.is_some() {
+                // Validated as a whole environment (the scenario's, changed by the events
+                // before it in the file); errors are reported at the event.
                 let cfg: EnvironmentConfig = serde_path_to_error::deserialize(running_env.clone())
                     .map_err(|er| {
                         let path = er.path().to_string();
@@ -467,7 +493,11 @@ impl Scenario {
                             ),
                         )
                     })?;
-                e.environment = Some(cfg);
+                e.environment = Some(EnvironmentChange {
+                    wind: cfg.wind.filter(|_| ev.wind.is_some()),
+                    waves: cfg.waves.filter(|_| ev.waves.is_some()),
+                    current: cfg.current.filter(|_| ev.current.is_some()),
+                });
             }
             timeline.push(e);
         }

@@ -149,6 +149,7 @@ pub fn run<W: Write>(
     let mut sim = scenario.build_simulator().map_err(|e| e.to_string())?;
     let mut timeline = Timeline::new(scenario);
     let mut commands = scenario.initial_commands();
+    let mut environment = scenario.environment.clone();
     let io_err = |e: std::io::Error| format!("writing CSV: {e}");
     out.write_all(header(&sim).as_bytes()).map_err(io_err)?;
     write_row(out, sim.state(), &StepOutput::default()).map_err(io_err)?;
@@ -157,7 +158,13 @@ pub fn run<W: Write>(
     let every = every.max(1) as u64;
     for k in 1..=steps {
         timeline
-            .apply(sim.time_s(), &mut commands, &mut sim, scenario)
+            .apply(
+                sim.time_s(),
+                &mut commands,
+                &mut sim,
+                &mut environment,
+                scenario,
+            )
             .map_err(|e| e.to_string())?;
         sim.step(&commands).map_err(|e| e.to_string())?;
         if k % every == 0 || k == steps {

@@ -7,9 +7,11 @@
 //! - a wrench is added to `Commands::tau_body` when it starts and subtracted when its
 //!   duration is over (so it composes with whatever tau the caller holds);
 //! - thruster failures and restorations go to the simulator;
-//! - wind / waves / current changes rebuild the environment from the event's full
-//!   environment config (`Scenario::build_environment`, no file is re-read).
+//! - wind / waves / current sections replace those of the environment in force (the
+//!   caller's config, which ROS parameters may have changed too) and the environment is
+//!   rebuilt from it (`Scenario::rebuild_environment`, no file is re-read).
 
+use crate::config::environment::EnvironmentConfig;
 use crate::config::scenario::{Scenario, TimelineEvent};
 use crate::config::ConfigError;
 use crate::model::simulator::{Commands, Simulator};
@@ -17,6 +19,14 @@ use crate::model::Vector6;
 
 /// Events are due when `at_s <= time_s + EPS_S` (steps accumulate rounding).
 const EPS_S: f64 = 1e-9;
+
+/// What one `Timeline::apply` did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Applied {
+    pub events: usize,
+    /// An event replaced environment sections (the config in force changed).
+    pub environment_changed: bool,
+}
 
 /// The scenario's events and the wrenches in force.
 #[derive(Clone, Debug)]
@@ -54,14 +64,16 @@ impl Timeline {
         self.active.clear();
     }
 
-    /// Apply what is due at `time_s`; returns how many events were applied.
+    /// Apply what is due at `time_s`. `environment` is the config in force; an event's
+    /// sections replace its own, and the simulator's environment is rebuilt from it.
     pub fn apply(
         &mut self,
         time_s: f64,
         commands: &mut Commands,
         sim: &mut Simulator,
+        environment: &mut EnvironmentConfig,
         scenario: &Scenario,
-    ) -> Result<usize, ConfigError> {
+    ) -> Result<Applied, ConfigError> {
         // Wrenches that are over.
         let mut i = 0;
         while i < self.active.len() {
@@ -79,7 +91,7 @@ impl Timeline {
         if commands.thruster_angle_rad.len() < n_thrusters {
             commands.thruster_angle_rad.resize(n_thrusters, 0.0);
         }
-        let mut applied = 0;
+        let mut applied = Applied::default();
         while let Some(ev) = self.events.get(self.next) {
             if ev.at_s > time_s + EPS_S {
                 break;
@@ -105,28 +117,27 @@ impl Timeline {
             for &j in &ev.restore_thrusters {
                 sim.set_thruster_failed(j, false);
             }
-            if let Some(cfg) = &ev.environment {
-                // The configuration in force before this event: the last earlier event's
-                // environment, else the scenario's. Sources it leaves unchanged keep their state.
-                let before = self.events[..self.next]
-                    .iter()
-                    .rev()
-                    .find_map(|e| e.environment.as_ref())
-                    .unwrap_or(&scenario.environment);
-                let env = scenario
-                    .rebuild_environment(before, cfg, sim.environment())
-                    .map_err(|e| {
-                        ConfigError::new(
+            if let Some(change) = &ev.environment {
+                let cfg = change.applied_to(environment);
+                let env = match scenario.rebuild_environment(environment, &cfg, sim.environment()) {
+                    Ok(env) => env,
+                    Err(e) => {
+                        // Refused once (the event is over), not again at every step.
+                        self.next += 1;
+                        return Err(ConfigError::new(
                             &e.file,
                             e.line,
                             &ev.key_path,
                             format!("at t = {} s: {}", ev.at_s, e.message),
-                        )
-                    })?;
+                        ));
+                    }
+                };
                 sim.replace_environment(env);
+                *environment = cfg;
+                applied.environment_changed = true;
             }
             self.next += 1;
-            applied += 1;
+            applied.events += 1;
         }
         Ok(applied)
     }

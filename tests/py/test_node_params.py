@@ -81,3 +81,58 @@ def test_parameter_overrides_on_the_command_line(sim):
     cur = node.peer.reader(f"{NS}/environment/current", rt.Vector3Stamped, qos=COLLECT_QOS)
     Peer.wait_matched(cur)
     assert abs(Peer.latest(cur).vector.x - 0.7) < 1e-9
+
+
+def test_timeline_events_and_resets_show_in_the_parameters(sim):
+    """One environment in force: a timeline event's change is what `ros2 param get` reads
+    and is announced on /parameter_events; a value set through ROS survives an event in
+    another section and a reset; a reset undoes the timeline's changes, announced too."""
+    timeline = "timeline:\n  - at_s: 1.0\n    wind: {speed_mps: 12.0, direction_from_deg: 0}\n"
+    node = sim(scenario_yaml(mode="paused", rate_hz=50, environment=ENV) + timeline)
+    p = node.peer
+    events = p.reader("/parameter_events", rt.ParameterEvent, qos=COLLECT_QOS)
+    wind = p.reader(f"{NS}/environment/wind", rt.Vector3Stamped, qos=COLLECT_QOS)
+    current = p.reader(f"{NS}/environment/current", rt.Vector3Stamped, qos=COLLECT_QOS)
+    for r in (events, wind, current):
+        Peer.wait_matched(r)
+    get = p.service_client(f"{SRV}/get_parameters", rt.GetParametersRequest, rt.GetParametersResponse)
+    st = p.service_client(f"{SRV}/set_parameters", rt.SetParametersRequest, rt.SetParametersResponse)
+    pause = p.service_client(f"{SRV}/pause", rt.SetBoolRequest, rt.SetBoolResponse)
+    reset = p.service_client(f"{SRV}/reset", rt.TriggerRequest, rt.TriggerResponse)
+    step = p.service_client(f"{SRV}/step", rt.TriggerRequest, rt.TriggerResponse)
+
+    def values(*names):
+        got = p.call(get, rt.GetParametersRequest(names=list(names))).values
+        return [v.double_value if v.type == rt.PARAMETER_DOUBLE else v.integer_value for v in got]
+
+    def announced(name, timeout=5):
+        ev = Peer.take_until(events, lambda e: e.node == SRV and any(x.name == name for x in e.changed_parameters),
+                             timeout=timeout)[0]
+        return ev, {x.name: x.value for x in ev.changed_parameters}
+
+    r = p.call(st, rt.SetParametersRequest(parameters=[rt.Parameter(name="environment.current.speed_mps", value=_double(0.7))]))
+    assert r.results[0].successful, r
+    announced("environment.current.speed_mps")
+
+    assert p.call(pause, rt.SetBoolRequest(data=False)).success
+    ev, changed = announced("environment.wind.speed_mps")
+    assert changed["environment.wind.speed_mps"].double_value == 12.0
+    assert set(changed) == {"environment.wind.speed_mps", "environment.wind.direction_from_deg"}, changed
+    # Stamped with the simulation clock (the paused start is t = 0): the first tick after 1 s.
+    assert 1_000_000_000 <= ev.stamp.sec * 1_000_000_000 + ev.stamp.nanosec <= 1_040_000_000, ev.stamp
+    assert values("environment.wind.speed_mps", "environment.current.speed_mps") == [12.0, 0.7]
+    w = Peer.latest(wind).vector
+    ex, ey = _wind_enu(12.0, 0.0)
+    assert abs(w.x - ex) < 1e-9 and abs(w.y - ey) < 1e-9, "the north wind the parameters say"
+
+    # Paused, so that the timeline does not bring its wind back before we look.
+    assert p.call(pause, rt.SetBoolRequest(data=True)).success
+    assert p.call(reset, rt.TriggerRequest()).success
+    _, changed = announced("environment.wind.speed_mps")
+    assert changed["environment.wind.speed_mps"].double_value == 5.0, "the timeline's change is undone"
+    assert "environment.current.speed_mps" not in changed, "the value set through ROS is kept"
+    assert values("environment.wind.speed_mps", "environment.current.speed_mps") == [5.0, 0.7]
+    current.take(N=1000)
+    assert p.call(step, rt.TriggerRequest()).success
+    c = Peer.latest(current).vector
+    assert abs(c.x - 0.7) < 1e-9 and abs(c.y) < 1e-9, "and simulated"

@@ -35,11 +35,16 @@ pub trait SimHost: Send {
     ) -> Result<(), SimError>;
     fn state(&self) -> &State;
     fn output(&self) -> &StepOutput;
-    /// Back to the initial state (the clock keeps running).
+    /// Back to the initial state, commands and timeline (the clock keeps running; the
+    /// parameters set stay).
     fn reset(&mut self) -> Result<(), String>;
     fn thrusters(&self) -> Vec<ThrusterInfo>;
     /// The settable parameters (dotted names) with their current values.
     fn parameters(&self) -> Vec<(String, ParameterValue)>;
-    /// Set one parameter, validated like the scenario file; `Err` says why not.
+    /// Set one parameter, validated like the scenario file; `Err` says why not. A reset
+    /// keeps it.
     fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String>;
+    /// Changes whenever the parameters may have changed other than by `set_parameter` (a
+    /// timeline event, a reset), so that the node re-reads and announces them.
+    fn parameters_generation(&self) -> u64;
 }

@@ -558,7 +558,9 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             }
         });
     }
-    spawn_parameter_services(
+    // Parameter changes are announced by the loop, which sees every one (a set, a reset, a
+    // timeline event), through the outbox.
+    let parameter_events = spawn_parameter_services(
         &mut node,
         &runtime,
         &names,
@@ -593,6 +595,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     let (out_tx, out_rx) = mpsc::sync_channel::<OutMsg>(256);
     let outbox = Outbox {
         pubs,
+        parameter_events,
         tf_static: tf_static_pub,
         frames,
         frame_ids: plan.frames.clone(),
@@ -617,6 +620,8 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         stop,
         fqn,
         use_sim_time: false,
+        param_generation: 0,
+        now_ns: 0,
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())
@@ -651,7 +656,7 @@ fn spawn_parameter_services(
     ctl: mpsc::Sender<Control>,
     shared: Shared,
     ctx: &Context,
-) -> Result<(), String> {
+) -> Result<Publisher<raw::ParameterEvent>, String> {
     let ty = |n: &str| ServiceTypeName::new("rcl_interfaces", n);
     macro_rules! srv {
         ($req:ty, $resp:ty, $name:literal, $tn:literal) => {
@@ -668,7 +673,6 @@ fn spawn_parameter_services(
     let events: Publisher<raw::ParameterEvent> = node
         .create_publisher(&ctx.get_parameter_events_topic(), None)
         .map_err(|e| format!("/parameter_events: {e:?}"))?;
-    let fqn = names.fully_qualified();
 
     // The four read-only services answer from the parameter table.
     serve_from_table(
@@ -803,15 +807,6 @@ fn spawn_parameter_services(
             let results = orx
                 .await
                 .unwrap_or_else(|_| vec![Err("simulation stopped".into()); list.len()]);
-            let changed: Vec<raw::Parameter> = list
-                .iter()
-                .zip(&results)
-                .filter(|(_, r)| r.is_ok())
-                .map(|((n, v), _)| raw::Parameter {
-                    name: n.clone(),
-                    value: v.clone().into(),
-                })
-                .collect();
             let results = results
                 .into_iter()
                 .map(|r| raw::SetParametersResult {
@@ -822,18 +817,9 @@ fn spawn_parameter_services(
             let _ = s
                 .async_send_response(id, rcl::SetParametersResponse { results })
                 .await;
-            if !changed.is_empty() {
-                let _ = events.publish(raw::ParameterEvent {
-                    stamp: ros2_client::builtin_interfaces::Time::now(),
-                    node: fqn.clone(),
-                    new_parameters: vec![],
-                    changed_parameters: changed,
-                    deleted_parameters: vec![],
-                });
-            }
         }
     });
-    Ok(())
+    Ok(events)
 }
 
 /// Serve `server` until the runtime stops, answering each request from the parameter
@@ -863,12 +849,14 @@ enum OutMsg {
     Static(Time),
     State(Time, Box<(State, StepOutput)>),
     Diagnostics(DiagnosticArray),
+    Parameters(raw::ParameterEvent),
 }
 
 /// The publishers, owned by their own thread: a DDS write that stalls (locks shared with
 /// RustDDS's event loop, a full reliable window) delays messages, never the tick schedule.
 struct Outbox {
     pubs: Pubs,
+    parameter_events: Publisher<raw::ParameterEvent>,
     tf_static: Option<Publisher<TFMessage>>,
     frames: Frames,
     frame_ids: FrameIds,
@@ -896,6 +884,9 @@ impl Outbox {
                 }
                 OutMsg::Diagnostics(d) => {
                     let _ = self.pubs.diagnostics.publish(d);
+                }
+                OutMsg::Parameters(e) => {
+                    let _ = self.parameter_events.publish(e);
                 }
             }
         }
@@ -1133,6 +1124,10 @@ struct Loop {
     stop: Arc<AtomicBool>,
     fqn: String,
     use_sim_time: bool,
+    /// The host's `parameters_generation` when the table was last re-read.
+    param_generation: u64,
+    /// Stamp of the latest tick, ns.
+    now_ns: i64,
 }
 
 /// Loop counters, reported on /diagnostics and in the exit summary.
@@ -1152,13 +1147,58 @@ impl Loop {
         Time::from_nanos(epoch_ns + tick as i64 * step_ns)
     }
 
-    fn refresh_params(&self) {
-        let mut v = vec![(
+    /// Re-read the parameters into the table the services answer from and, if `announce`,
+    /// publish on /parameter_events what differs (new, changed, deleted), stamped with the
+    /// simulation clock. Every change passes here: a set, a reset, a timeline event.
+    fn sync_params(&mut self, announce: bool) {
+        self.param_generation = self.host.parameters_generation();
+        let mut now = vec![(
             "use_sim_time".to_string(),
             ParameterValue::Boolean(self.use_sim_time),
         )];
-        v.extend(self.host.parameters());
-        *self.params.lock().unwrap() = v;
+        now.extend(self.host.parameters());
+        let before = std::mem::replace(&mut *self.params.lock().unwrap(), now.clone());
+        if !announce {
+            return;
+        }
+        let find = |table: &[(String, ParameterValue)], name: &str| {
+            table
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| v.clone())
+        };
+        let msg = |(n, v): &(String, ParameterValue)| raw::Parameter {
+            name: n.clone(),
+            value: v.clone().into(),
+        };
+        let new_parameters: Vec<_> = now
+            .iter()
+            .filter(|(n, _)| find(&before, n).is_none())
+            .map(msg)
+            .collect();
+        let changed_parameters: Vec<_> = now
+            .iter()
+            .filter(|(n, v)| find(&before, n).is_some_and(|b| b != *v))
+            .map(msg)
+            .collect();
+        let deleted_parameters: Vec<_> = before
+            .iter()
+            .filter(|(n, _)| find(&now, n).is_none())
+            .map(msg)
+            .collect();
+        if new_parameters.is_empty()
+            && changed_parameters.is_empty()
+            && deleted_parameters.is_empty()
+        {
+            return;
+        }
+        let _ = self.out.send(OutMsg::Parameters(raw::ParameterEvent {
+            stamp: ros2_client::builtin_interfaces::Time::from_nanos(self.now_ns),
+            node: self.fqn.clone(),
+            new_parameters,
+            changed_parameters,
+            deleted_parameters,
+        }));
     }
 
     fn run(&mut self) -> Result<(), String> {
@@ -1189,7 +1229,8 @@ impl Loop {
                 self.use_sim_time = matches!(value, ParameterValue::Boolean(true));
             }
         }
-        self.refresh_params();
+        self.now_ns = epoch_ns;
+        self.sync_params(false);
 
         let mut paused = configured == Mode::Paused;
         let mut stats = Stats::default();
@@ -1388,6 +1429,10 @@ impl Loop {
         stats.max_step_us = stats.max_step_us.max(t_step.elapsed().as_secs_f64() * 1e6);
         *tick += 1;
         stats.ticks += 1;
+        self.now_ns = epoch_ns + *tick as i64 * step_ns;
+        if self.host.parameters_generation() != self.param_generation {
+            self.sync_params(true); // a timeline event changed the environment
+        }
         self.shared
             .sim_now_ns
             .store(*tick as i64 * step_ns, Ordering::Release);
@@ -1419,6 +1464,8 @@ impl Loop {
                     g.speed_set.iter_mut().for_each(|s| *s = false);
                     g.angle_set.iter_mut().for_each(|s| *s = false);
                     g.last_rx_ns = None;
+                    drop(g);
+                    self.sync_params(true); // the timeline's environment changes are undone
                 }
                 let _ = reply.send(r);
             }
@@ -1460,7 +1507,7 @@ impl Loop {
                         }
                     })
                     .collect();
-                self.refresh_params();
+                self.sync_params(true);
                 let _ = reply.send(results);
             }
         }

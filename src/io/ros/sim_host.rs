@@ -25,8 +25,14 @@ pub struct ScenarioHost {
     scenario_commands: Commands,
     /// What is handed to the simulator (scenario underneath, ROS on top); no allocation per tick.
     effective: Commands,
-    /// The environment now in force (the scenario's, changed by ROS parameters).
+    /// The environment now in force: the scenario's, changed by ROS parameters and by the
+    /// timeline's events, in the order they came.
     environment: EnvironmentConfig,
+    /// Every parameter ROS has set (start-up `-p` and `ros2 param set`), last value of each:
+    /// a reset keeps them (it restarts the run, not the configuration).
+    overrides: Vec<(String, EnvParam)>,
+    /// Bumped whenever `environment` changes other than by `set_parameter`.
+    generation: u64,
     /// Simulation time of the last reset: the timeline runs from there.
     timeline_origin_s: f64,
     substeps: u32,
@@ -46,6 +52,8 @@ impl ScenarioHost {
             timeline,
             scenario_commands,
             environment,
+            overrides: Vec::new(),
+            generation: 0,
             timeline_origin_s: 0.0,
         })
     }
@@ -68,13 +76,16 @@ impl SimHost for ScenarioHost {
     ) -> Result<(), SimError> {
         for _ in 0..self.substeps {
             let t = self.sim.time_s() - self.timeline_origin_s;
-            if let Err(e) = self.timeline.apply(
+            match self.timeline.apply(
                 t,
                 &mut self.scenario_commands,
                 &mut self.sim,
+                &mut self.environment,
                 &self.scenario,
             ) {
-                log::error!("timeline: {e}");
+                Ok(a) if a.environment_changed => self.generation += 1,
+                Ok(_) => {}
+                Err(e) => log::error!("timeline: {e}"),
             }
             let (sc, eff) = (&self.scenario_commands, &mut self.effective);
             eff.tau_body = sc.tau_body + commands.tau_body;
@@ -110,12 +121,29 @@ impl SimHost for ScenarioHost {
         for i in 0..self.sim.thrusters().len() {
             self.sim.set_thruster_failed(i, false);
         }
-        let env = self
-            .scenario
-            .build_environment(&self.scenario.environment)
-            .map_err(|e| e.to_string())?;
+        // The scenario's environment with the ROS parameters set so far, its random
+        // processes started afresh from the seed, as at start-up.
+        let mut cfg = self.scenario.environment.clone();
+        for (name, value) in &self.overrides {
+            let mut next = cfg.clone();
+            match next.set_parameter(name, value.clone()) {
+                Ok(()) => cfg = next,
+                Err(e) => log::warn!("reset: parameter {name} not kept: {e}"),
+            }
+        }
+        let env = match self.scenario.build_environment(&cfg) {
+            Ok(env) => env,
+            Err(e) => {
+                log::warn!("reset: the parameters set give no valid environment ({e}); the scenario's instead");
+                cfg = self.scenario.environment.clone();
+                self.scenario
+                    .build_environment(&cfg)
+                    .map_err(|e| e.to_string())?
+            }
+        };
         self.sim.replace_environment(env);
-        self.environment = self.scenario.environment.clone();
+        self.environment = cfg;
+        self.generation += 1;
         self.timeline.restart();
         self.scenario_commands = self.scenario.initial_commands();
         self.timeline_origin_s = self.sim.time_s();
@@ -156,14 +184,20 @@ impl SimHost for ScenarioHost {
             .ok_or_else(|| format!("{name}: expected a bool, integer, double or string"))?;
         // Validated as a whole, exactly as the file's `environment:` section is.
         let mut cfg = self.environment.clone();
-        cfg.set_parameter(name, v)?;
+        cfg.set_parameter(name, v.clone())?;
         let env = self
             .scenario
             .rebuild_environment(&self.environment, &cfg, self.sim.environment())
             .map_err(|e| format!("{}: {}", e.key_path, e.message))?;
         self.environment = cfg;
         self.sim.replace_environment(env);
+        self.overrides.retain(|(n, _)| n != name);
+        self.overrides.push((name.to_string(), v));
         Ok(())
+    }
+
+    fn parameters_generation(&self) -> u64 {
+        self.generation
     }
 }
 

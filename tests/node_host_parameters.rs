@@ -133,3 +133,53 @@ fn a_reset_undoes_the_timeline_and_keeps_the_parameters_set() {
     run_to(&mut h, t0 + 1.5);
     assert_eq!(param(&h, "environment.current.speed_mps"), 0.8);
 }
+
+#[test]
+fn parameters_set_together_are_all_or_nothing_and_a_reset_replays_removals() {
+    let text = "vessel: otter\nenvironment:\n  wind: {speed_mps: 5.0}\n  waves: {spectrum: jonswap, hs_m: 1.0, tp_s: 6.0}\n";
+    let s = Scenario::from_yaml_str(text, "t.yaml", Path::new(".")).unwrap();
+    let mut h = ScenarioHost::new(s).unwrap();
+    let names =
+        |h: &ScenarioHost| -> Vec<String> { h.parameters().into_iter().map(|p| p.0).collect() };
+    let bad = [
+        (
+            "environment.wind.speed_mps".to_string(),
+            ParameterValue::Double(9.0),
+        ),
+        (
+            "environment.waves.hs_m".to_string(),
+            ParameterValue::Double(-1.0),
+        ),
+    ];
+    let e = h.set_parameters(&bad).unwrap_err();
+    assert!(e.contains("hs_m"), "{e}");
+    assert_eq!(
+        param(&h, "environment.wind.speed_mps"),
+        5.0,
+        "nothing changed"
+    );
+    // Valid only together: ittc takes exactly one of tp_s, t1_s, tz_s.
+    let one = [(
+        "environment.waves.t1_s".to_string(),
+        ParameterValue::Double(5.0),
+    )];
+    assert!(h.set_parameters(&one).is_err(), "jonswap takes no t1_s");
+    let switch = [
+        (
+            "environment.waves.spectrum".to_string(),
+            ParameterValue::String("ittc".into()),
+        ),
+        (
+            "environment.waves.t1_s".to_string(),
+            ParameterValue::Double(5.0),
+        ),
+        ("environment.waves.tp_s".to_string(), ParameterValue::NotSet),
+    ];
+    h.set_parameters(&switch).unwrap();
+    let n = names(&h);
+    assert!(n.contains(&"environment.waves.t1_s".to_string()));
+    assert!(!n.contains(&"environment.waves.tp_s".to_string()), "{n:?}");
+    h.reset().unwrap();
+    assert_eq!(names(&h), n, "the reset keeps the switch, removal included");
+    assert_eq!(param(&h, "environment.waves.t1_s"), 5.0);
+}

@@ -332,6 +332,22 @@ class SetParametersResponse(IdlStruct, typename=_srv("rcl_interfaces", "SetParam
 
 
 @dataclass
+class SetParametersAtomicallyRequest(IdlStruct, typename=_srv("rcl_interfaces", "SetParametersAtomically", "Request")):
+    client_guid_low: t.array[t.uint8, 8] = field(default_factory=lambda: [0] * 8)
+    seq_high: t.int32 = 0
+    seq_low: t.uint32 = 0
+    parameters: t.sequence[Parameter] = field(default_factory=list)
+
+
+@dataclass
+class SetParametersAtomicallyResponse(IdlStruct, typename=_srv("rcl_interfaces", "SetParametersAtomically", "Response")):
+    client_guid_low: t.array[t.uint8, 8] = field(default_factory=lambda: [0] * 8)
+    seq_high: t.int32 = 0
+    seq_low: t.uint32 = 0
+    result: SetParametersResult = field(default_factory=SetParametersResult)
+
+
+@dataclass
 class GetParametersRequest(IdlStruct, typename=_srv("rcl_interfaces", "GetParameters", "Request")):
     client_guid_low: t.array[t.uint8, 8] = field(default_factory=lambda: [0] * 8)
     seq_high: t.int32 = 0

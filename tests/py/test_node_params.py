@@ -136,3 +136,43 @@ def test_timeline_events_and_resets_show_in_the_parameters(sim):
     assert p.call(step, rt.TriggerRequest()).success
     c = Peer.latest(current).vector
     assert abs(c.x - 0.7) < 1e-9 and abs(c.y) < 1e-9, "and simulated"
+
+
+def test_set_parameters_atomically_is_all_or_nothing(sim):
+    """`~/set_parameters_atomically`: a list with one bad value changes nothing and names
+    it; a list valid only as a whole (jonswap with Tp to ITTC with T1: Tp removed by a
+    NOT_SET value) goes through, announced as new, changed and deleted parameters."""
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, environment=ENV))
+    p = node.peer
+    events = p.reader("/parameter_events", rt.ParameterEvent, qos=COLLECT_QOS)
+    Peer.wait_matched(events)
+    atomic = p.service_client(f"{SRV}/set_parameters_atomically", rt.SetParametersAtomicallyRequest,
+                              rt.SetParametersAtomicallyResponse)
+    get = p.service_client(f"{SRV}/get_parameters", rt.GetParametersRequest, rt.GetParametersResponse)
+    ls = p.service_client(f"{SRV}/list_parameters", rt.ListParametersRequest, rt.ListParametersResponse)
+
+    def param(name, value):
+        return rt.Parameter(name=name, value=value)
+
+    r = p.call(atomic, rt.SetParametersAtomicallyRequest(parameters=[
+        param("environment.wind.speed_mps", _double(9.0)),
+        param("environment.current.speed_mps", _double(-1.0)),
+    ])).result
+    assert not r.successful and "current.speed_mps" in r.reason, r
+    v = p.call(get, rt.GetParametersRequest(names=["environment.wind.speed_mps"])).values[0]
+    assert v.double_value == 5.0, "nothing changed"
+
+    names = set(p.call(ls, rt.ListParametersRequest()).result.names)
+    assert "environment.waves.tp_s" in names and "environment.waves.t1_s" not in names
+    r = p.call(atomic, rt.SetParametersAtomicallyRequest(parameters=[
+        param("environment.waves.spectrum", rt.ParameterValue(type=rt.PARAMETER_STRING, string_value="ittc")),
+        param("environment.waves.t1_s", _double(5.0)),
+        param("environment.waves.tp_s", rt.ParameterValue(type=rt.PARAMETER_NOT_SET)),
+    ])).result
+    assert r.successful, r.reason
+    names = set(p.call(ls, rt.ListParametersRequest()).result.names)
+    assert "environment.waves.t1_s" in names and "environment.waves.tp_s" not in names
+    ev = Peer.take_until(events, lambda e: e.node == SRV and e.deleted_parameters, timeout=3)[0]
+    assert [x.name for x in ev.deleted_parameters] == ["environment.waves.tp_s"]
+    assert {x.name: x.value.double_value for x in ev.new_parameters} == {"environment.waves.t1_s": 5.0}
+    assert {x.name: x.value.string_value for x in ev.changed_parameters} == {"environment.waves.spectrum": "ittc"}

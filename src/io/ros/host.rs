@@ -41,9 +41,14 @@ pub trait SimHost: Send {
     fn thrusters(&self) -> Vec<ThrusterInfo>;
     /// The settable parameters (dotted names) with their current values.
     fn parameters(&self) -> Vec<(String, ParameterValue)>;
-    /// Set one parameter, validated like the scenario file; `Err` says why not. A reset
-    /// keeps it.
-    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String>;
+    /// Set several parameters at once, all or nothing, validated together like the scenario
+    /// file; `Err` says why not (and nothing changed). `NotSet` removes an optional key. A
+    /// reset keeps what was set.
+    fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String>;
+    /// `set_parameters` of one.
+    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
+        self.set_parameters(&[(name.to_string(), value.clone())])
+    }
     /// Changes whenever the parameters may have changed other than by `set_parameter` (a
     /// timeline event, a reset), so that the node re-reads and announces them.
     fn parameters_generation(&self) -> u64;

@@ -212,6 +212,11 @@ enum Control {
         Vec<(String, ParameterValue)>,
         tokio::sync::oneshot::Sender<Vec<Result<(), String>>>,
     ),
+    /// All or nothing (`~/set_parameters_atomically`).
+    SetParamsAtomically(
+        Vec<(String, ParameterValue)>,
+        tokio::sync::oneshot::Sender<Result<(), String>>,
+    ),
 }
 
 type ParamTable = Arc<Mutex<Vec<(String, ParameterValue)>>>;
@@ -784,6 +789,7 @@ fn spawn_parameter_services(
         }
         },
     );
+    let (ctl_atomic, shared_atomic) = (ctl.clone(), shared.clone());
     let s = srv!(
         rcl::SetParametersRequest,
         rcl::SetParametersResponse,
@@ -816,6 +822,37 @@ fn spawn_parameter_services(
                 .collect();
             let _ = s
                 .async_send_response(id, rcl::SetParametersResponse { results })
+                .await;
+        }
+    });
+    let s = srv!(
+        rcl::SetParametersRequest,
+        rcl::SetParametersAtomicallyResponse,
+        "set_parameters_atomically",
+        "SetParametersAtomically"
+    );
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = s.async_receive_request().await else {
+                continue;
+            };
+            let list = req
+                .parameter
+                .into_iter()
+                .map(|p| (p.name, ParameterValue::from(p.value)))
+                .collect();
+            let (otx, orx) = tokio::sync::oneshot::channel();
+            let _ = ctl_atomic.send(Control::SetParamsAtomically(list, otx));
+            shared_atomic.notify_control();
+            let r = orx
+                .await
+                .unwrap_or_else(|_| Err("simulation stopped".into()));
+            let result = raw::SetParametersResult {
+                successful: r.is_ok(),
+                reason: r.err().unwrap_or_default(),
+            };
+            let _ = s
+                .async_send_response(id, rcl::SetParametersAtomicallyResponse { result })
                 .await;
         }
     });
@@ -1145,6 +1182,30 @@ struct Stats {
 impl Loop {
     fn stamp(&self, epoch_ns: i64, tick: u64, step_ns: i64) -> Time {
         Time::from_nanos(epoch_ns + tick as i64 * step_ns)
+    }
+
+    /// `use_sim_time` and environment fields together: all of them, or none (then the
+    /// reason).
+    fn set_parameters_atomically(
+        &mut self,
+        list: &[(String, ParameterValue)],
+    ) -> Result<(), String> {
+        let mut use_sim_time = None;
+        let mut environment = Vec::with_capacity(list.len());
+        for (name, value) in list {
+            match (name.as_str(), value) {
+                ("use_sim_time", ParameterValue::Boolean(b)) => use_sim_time = Some(*b),
+                ("use_sim_time", _) => return Err("use_sim_time must be a bool".into()),
+                _ => environment.push((name.clone(), value.clone())),
+            }
+        }
+        if !environment.is_empty() {
+            self.host.set_parameters(&environment)?;
+        }
+        if let Some(b) = use_sim_time {
+            self.use_sim_time = b;
+        }
+        Ok(())
     }
 
     /// Re-read the parameters into the table the services answer from and, if `announce`,
@@ -1509,6 +1570,11 @@ impl Loop {
                     .collect();
                 self.sync_params(true);
                 let _ = reply.send(results);
+            }
+            Control::SetParamsAtomically(list, reply) => {
+                let r = self.set_parameters_atomically(&list);
+                self.sync_params(true);
+                let _ = reply.send(r);
             }
         }
     }

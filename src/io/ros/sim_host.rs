@@ -28,9 +28,9 @@ pub struct ScenarioHost {
     /// The environment now in force: the scenario's, changed by ROS parameters and by the
     /// timeline's events, in the order they came.
     environment: EnvironmentConfig,
-    /// Every parameter ROS has set (start-up `-p` and `ros2 param set`), last value of each:
-    /// a reset keeps them (it restarts the run, not the configuration).
-    overrides: Vec<(String, EnvParam)>,
+    /// Every parameter ROS has set (start-up `-p` and `ros2 param set`), last value of each
+    /// (`None`: removed): a reset keeps them (it restarts the run, not the configuration).
+    overrides: Vec<(String, Option<EnvParam>)>,
     /// Bumped whenever `environment` changes other than by `set_parameter`.
     generation: u64,
     /// Simulation time of the last reset: the timeline runs from there.
@@ -123,12 +123,21 @@ impl SimHost for ScenarioHost {
         }
         // The scenario's environment with the ROS parameters set so far, its random
         // processes started afresh from the seed, as at start-up.
+        // All at once, as a list set atomically is valid only whole; one by one (each
+        // kept if valid) only if the whole is refused.
         let mut cfg = self.scenario.environment.clone();
-        for (name, value) in &self.overrides {
-            let mut next = cfg.clone();
-            match next.set_parameter(name, value.clone()) {
-                Ok(()) => cfg = next,
-                Err(e) => log::warn!("reset: parameter {name} not kept: {e}"),
+        let all: Vec<(&str, Option<EnvParam>)> = self
+            .overrides
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.clone()))
+            .collect();
+        if cfg.set_parameters(&all).is_err() {
+            for change in all {
+                let mut next = cfg.clone();
+                match next.set_parameters(std::slice::from_ref(&change)) {
+                    Ok(()) => cfg = next,
+                    Err(e) => log::warn!("reset: parameter {} not kept: {e}", change.0),
+                }
             }
         }
         let env = match self.scenario.build_environment(&cfg) {
@@ -174,25 +183,36 @@ impl SimHost for ScenarioHost {
             .collect()
     }
 
-    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
-        if !name.starts_with("environment.") {
-            return Err(format!(
-                "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
-            ));
+    fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String> {
+        let mut changes = Vec::with_capacity(list.len());
+        for (name, value) in list {
+            if !name.starts_with("environment.") {
+                return Err(format!(
+                    "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
+                ));
+            }
+            // NOT_SET removes an optional key (e.g. gamma, switching jonswap to ittc).
+            let v = match value {
+                ParameterValue::NotSet => None,
+                v => Some(from_ros(v).ok_or_else(|| {
+                    format!("{name}: expected a bool, integer, double or string")
+                })?),
+            };
+            changes.push((name.as_str(), v));
         }
-        let v = from_ros(value)
-            .ok_or_else(|| format!("{name}: expected a bool, integer, double or string"))?;
         // Validated as a whole, exactly as the file's `environment:` section is.
         let mut cfg = self.environment.clone();
-        cfg.set_parameter(name, v.clone())?;
+        cfg.set_parameters(&changes)?;
         let env = self
             .scenario
             .rebuild_environment(&self.environment, &cfg, self.sim.environment())
             .map_err(|e| format!("{}: {}", e.key_path, e.message))?;
         self.environment = cfg;
         self.sim.replace_environment(env);
-        self.overrides.retain(|(n, _)| n != name);
-        self.overrides.push((name.to_string(), v));
+        for (name, v) in changes {
+            self.overrides.retain(|(n, _)| n != name);
+            self.overrides.push((name.to_string(), v));
+        }
         Ok(())
     }
 

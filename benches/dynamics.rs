@@ -32,10 +32,12 @@ use vessel_sim::model::{Vector3, Vector6};
 fn simulator(name: &str) -> (Simulator, Commands) {
     let v = VesselConfig::from_catalogue(name).unwrap().unwrap();
     let n = v.thrusters.len();
+    // Fins (the REMUS's rudder and stern planes) deflected: their loads are in the step.
     let commands = Commands {
         tau_body: Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.1),
         thruster_speed: vec![50.0; n],
         thruster_angle_rad: vec![0.0; n],
+        fin_angle_rad: vec![0.05; v.fins.len()],
     };
     let sim = Simulator::new(
         v.vessel,
@@ -43,7 +45,8 @@ fn simulator(name: &str) -> (Simulator, Commands) {
         Environment::calm(),
         State::at_rest(),
         0.01,
-    );
+    )
+    .with_fins(v.fins);
     (sim, commands)
 }
 

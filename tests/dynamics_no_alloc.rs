@@ -34,17 +34,20 @@ fn steps_do_not_allocate() {
     for name in ["otter", "remus100", "supply"] {
         let v = VesselConfig::from_catalogue(name).unwrap().unwrap();
         let n = v.thrusters.len();
+        let n_fins = v.fins.len();
         let mut sim = Simulator::new(
             v.vessel,
             v.thrusters,
             Environment::calm(),
             State::at_rest(),
             0.01,
-        );
+        )
+        .with_fins(v.fins);
         let c = Commands {
             tau_body: Vector6::new(1.0, 0.5, 0.0, 0.0, 0.0, 0.2),
             thruster_speed: vec![20.0; n],
             thruster_angle_rad: vec![0.0; n],
+            fin_angle_rad: vec![0.1; n_fins],
         };
         let sample = EnvironmentSample {
             current_ned_mps: Vector3::new(0.2, 0.1, 0.0),

@@ -47,6 +47,7 @@ fn otter_reaches_pvs_steady_speed_and_distance() {
         tau_body: Vector6::zeros(),
         thruster_speed: vec![100.0, 100.0],
         thruster_angle_rad: vec![0.0, 0.0],
+        fin_angle_rad: Vec::new(),
     };
     for _ in 0..6000 {
         sim.step(&commands).unwrap();

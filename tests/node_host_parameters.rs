@@ -46,7 +46,8 @@ fn run_to(h: &mut ScenarioHost, t_s: f64) {
         ..Default::default()
     };
     while h.state().time_s < t_s - 1e-9 {
-        h.step(&commands, &vec![false; n], &vec![false; n]).unwrap();
+        h.step(&commands, &vec![false; n], &vec![false; n], &[])
+            .unwrap();
     }
 }
 

@@ -179,3 +179,42 @@ fn bad_thruster_entries() {
     assert_eq!(e.key_path, "thrusters[0].thrust.k_ahead", "{e}");
     assert!(e.line.is_some());
 }
+
+fn remus_text() -> &'static str {
+    CATALOGUE.iter().find(|(n, _)| *n == "remus100").unwrap().1
+}
+
+#[test]
+fn bad_fins() {
+    // Lift along the span (a rudder cannot lift vertically).
+    let text = remus_text().replacen(
+        "lift_direction: [0.0, -1.0, 0.0]",
+        "lift_direction: [0.0, 0.2, 1.0]",
+        1,
+    );
+    expect_err(
+        &text,
+        "fins[0].lift_direction",
+        "lift_direction: [0.0, 0.2, 1.0]",
+        "normal to span_axis",
+    );
+    let text = remus_text().replacen("max_angle_deg: 15", "max_angle_deg: 120", 1);
+    expect_err(
+        &text,
+        "fins[0].max_angle_deg",
+        "max_angle_deg: 120",
+        "0 < max_angle_deg <= 90",
+    );
+    let text = remus_text().replacen("area_m2: 0.0133", "area_m2: -0.0133", 1);
+    expect_err(&text, "fins[0].area_m2", "area_m2: -0.0133", "");
+    let text = remus_text().replace("name: stern_planes", "name: rudder");
+    let e = load(&text).unwrap_err();
+    assert_eq!(e.key_path, "fins[1].name", "{e}");
+    assert!(e.message.contains("duplicate fin name `rudder`"), "{e}");
+    let second = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains("- name: rudder"))
+        .nth(1);
+    assert_eq!(e.line, second.map(|(i, _)| i + 1), "{e}");
+}

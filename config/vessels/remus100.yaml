@@ -1,8 +1,9 @@
 # REMUS 100 AUV (L = 1.6 m, diameter 0.19 m), as Fossen's Python Vehicle Simulator models
 # it: vehicles/remus100.py, commit c717e07 (matrices listed in
 # ../shared/data/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
-# Not modelled here: the tail rudder and stern planes (lift/drag of control surfaces) and
-# the advance-ratio dependence of the propeller; steer with the direct tau command.
+# The tail rudder and stern planes are PVS's (lift 1/2 rho U^2 A C_L delta, induced drag
+# 1/2 rho U^2 A C_L delta^2); not modelled here: the advance-ratio dependence of the
+# propeller and the hull's own lift (PVS forceLiftDrag).
 name: remus100
 description: >
   REMUS 100 torpedo AUV: a prolate spheroid of semi-axes a = 0.8 m, b = 0.095 m (mass of
@@ -67,3 +68,27 @@ thrusters:
     time_constant_s: 1.0
     speed_min: -159.69762655748116
     speed_max: 159.69762655748116
+
+fins:
+  # PVS: fin area S_fin = 0.00665 m^2, two fins per pair (A = 2 S_fin), both pairs at the
+  # tail (x = -a = -0.8 m), deflection limit 15 deg, time constant 0.1 s.
+  # Rudder: lift across the hull, -y for a positive deflection, so that the yaw moment
+  # x_r Y_r is positive (a turn to starboard) as in PVS; flow speed sqrt(u_r^2 + v_r^2).
+  - name: rudder
+    position_m: [-0.8, 0.0, 0.0]
+    span_axis: [0.0, 0.0, 1.0]
+    lift_direction: [0.0, -1.0, 0.0]
+    area_m2: 0.0133
+    lift_slope_per_rad: 0.5
+    max_angle_deg: 15
+    time_constant_s: 0.1
+  # Stern planes: lift -z (up) for a positive deflection, pitching the bow down
+  # (M = -x_s Z_s < 0); flow speed sqrt(u_r^2 + w_r^2).
+  - name: stern_planes
+    position_m: [-0.8, 0.0, 0.0]
+    span_axis: [0.0, 1.0, 0.0]
+    lift_direction: [0.0, 0.0, -1.0]
+    area_m2: 0.0133
+    lift_slope_per_rad: 0.7
+    max_angle_deg: 15
+    time_constant_s: 0.1

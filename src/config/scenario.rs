@@ -21,6 +21,7 @@
 //! commands:                      # held until changed
 //!   thruster_speed: {port: 100, starboard: 100}     # rad/s
 //!   thruster_angle_deg: {}       # azimuth thrusters
+//!   fin_angle_deg: {rudder: 5}   # control surfaces (deflection, degrees)
 //!   tau: {x_n: 0, y_n: 0, z_n: 0, k_nm: 0, m_nm: 0, n_nm: 0}   # direct BODY force at CO
 //! timeline:                      # events, applied at the first tick with t >= at_s
 //!   - at_s: 30
@@ -187,6 +188,8 @@ pub struct CommandsConfig {
     pub thruster_speed: BTreeMap<String, f64>,
     /// Azimuth-angle commands by thruster name, degrees (unlisted: 0).
     pub thruster_angle_deg: BTreeMap<String, f64>,
+    /// Fin deflection commands by fin name, degrees (unlisted: 0).
+    pub fin_angle_deg: BTreeMap<String, f64>,
     pub tau: Option<TauConfig>,
 }
 
@@ -207,6 +210,8 @@ pub struct EventConfig {
     pub thruster_speed: BTreeMap<String, f64>,
     #[serde(default)]
     pub thruster_angle_deg: BTreeMap<String, f64>,
+    #[serde(default)]
+    pub fin_angle_deg: BTreeMap<String, f64>,
     #[serde(default)]
     pub tau: Option<TauConfig>,
     #[serde(default)]
@@ -257,6 +262,8 @@ pub struct TimelineEvent {
     pub at_s: f64,
     pub thruster_speed: Vec<(usize, f64)>,
     pub thruster_angle_rad: Vec<(usize, f64)>,
+    /// (fin index, deflection command, rad).
+    pub fin_angle_rad: Vec<(usize, f64)>,
     pub tau_body: Option<Vector6>,
     /// (tau, duration_s).
     pub wrench: Option<(Vector6, f64)>,
@@ -406,6 +413,22 @@ impl Scenario {
         for name in file.commands.thruster_angle_deg.keys() {
             index(&format!("commands.thruster_angle_deg.{name}"), name)?;
         }
+        let fin_names = vessel.fin_names();
+        let fin_index = |path: &str, name: &str| -> Result<usize, ConfigError> {
+            fin_names.iter().position(|n| n == name).ok_or_else(|| {
+                err(
+                    path,
+                    format!("no fin named `{name}`; the vessel has {fin_names:?}"),
+                )
+            })
+        };
+        for (name, &v) in &file.commands.fin_angle_deg {
+            let path = format!("commands.fin_angle_deg.{name}");
+            fin_index(&path, name)?;
+            if !v.is_finite() {
+                return Err(err(&path, "expected a finite angle, degrees".into()));
+            }
+        }
 
         // Environment: keep the raw section so timeline events can replace sub-sections.
         let raw_env = file
@@ -430,6 +453,7 @@ impl Scenario {
                 at_s: ev.at_s,
                 thruster_speed: Vec::new(),
                 thruster_angle_rad: Vec::new(),
+                fin_angle_rad: Vec::new(),
                 tau_body: ev.tau.as_ref().map(TauConfig::to_vector),
                 wrench: None,
                 fail_thrusters: Vec::new(),
@@ -452,6 +476,14 @@ impl Scenario {
                     return Err(err(&path, "expected a finite angle, degrees".into()));
                 }
                 e.thruster_angle_rad.push((j, v.to_radians()));
+            }
+            for (name, &v) in &ev.fin_angle_deg {
+                let path = format!("{p}.fin_angle_deg.{name}");
+                let j = fin_index(&path, name)?;
+                if !v.is_finite() {
+                    return Err(err(&path, "expected a finite angle, degrees".into()));
+                }
+                e.fin_angle_rad.push((j, v.to_radians()));
             }
             if let Some(w) = &ev.wrench {
                 if !(w.duration_s.is_finite() && w.duration_s > 0.0) {
@@ -655,6 +687,19 @@ impl Scenario {
                         .to_radians()
                 })
                 .collect(),
+            fin_angle_rad: self
+                .vessel
+                .fins
+                .iter()
+                .map(|f| {
+                    self.commands
+                        .fin_angle_deg
+                        .get(&f.name)
+                        .copied()
+                        .unwrap_or(0.0)
+                        .to_radians()
+                })
+                .collect(),
         }
     }
 
@@ -667,7 +712,8 @@ impl Scenario {
             env,
             self.initial_state(),
             self.step_s(),
-        );
+        )
+        .with_fins(self.vessel.fins.clone());
         sim.set_method(match self.simulation.integrator {
             IntegratorKind::Rk4 => Method::Rk4,
             IntegratorKind::Euler => Method::Euler,

@@ -34,6 +34,15 @@
 //!     time_constant_s: 0.1
 //!     speed_min: -101.7
 //!     speed_max: 103.9              # rad/s
+//! fins:                            # control surfaces (rudders, stern planes)
+//!   - name: rudder
+//!     position_m: [-0.8, 0.0, 0.0]   # centre of pressure, BODY
+//!     span_axis: [0, 0, 1]           # the axis it turns about
+//!     lift_direction: [0, -1, 0]     # lift for a positive deflection, normal to the span
+//!     area_m2: 0.0133
+//!     lift_slope_per_rad: 0.5        # C_L_delta
+//!     max_angle_deg: 15
+//!     time_constant_s: 0.1
 //! wind: {...}                      # optional, config::environment::VesselWindConfig
 //! waves: {...}                     # optional, config::rao_files::VesselWaveConfig (RAO files)
 //! current_load: {...}              # optional, config::environment::VesselCurrentLoadConfig
@@ -52,6 +61,7 @@ use super::environment::{VesselCurrentLoadConfig, VesselWindConfig};
 use super::error::{join_path, parse_value, parse_yaml};
 use super::rao_files::VesselWaveConfig;
 use super::ConfigError;
+use crate::model::fins::Fin;
 use crate::model::thrusters::{Orientation, ThrustCurve, Thruster};
 use crate::model::vessel::{
     hoerner_cd_2d, AttitudeRepresentation, CoriolisForm, CrossFlowDrag, Damping, ExtraWeights,
@@ -111,6 +121,8 @@ pub struct VesselConfig {
     pub restoring: RestoringConfig,
     #[serde(default)]
     pub thrusters: Vec<ThrusterConfig>,
+    #[serde(default)]
+    pub fins: Vec<FinConfig>,
     #[serde(default)]
     pub wind: Option<VesselWindConfig>,
     #[serde(default)]
@@ -277,6 +289,25 @@ pub struct ThrusterConfig {
     pub speed_max: f64,
 }
 
+/// `fins[i]`: one control surface (model::fins).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FinConfig {
+    pub name: String,
+    /// Centre of pressure in BODY, m.
+    pub position_m: [f64; 3],
+    /// The axis the fin turns about (normalised on loading).
+    pub span_axis: [f64; 3],
+    /// Lift direction for a positive deflection, normal to the span (normalised).
+    pub lift_direction: [f64; 3],
+    pub area_m2: f64,
+    /// C_L_delta, 1/rad.
+    pub lift_slope_per_rad: f64,
+    pub max_angle_deg: f64,
+    #[serde(default)]
+    pub time_constant_s: f64,
+}
+
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct AzimuthConfig {
@@ -304,6 +335,7 @@ pub struct LoadedVessel {
     pub config: VesselConfig,
     pub vessel: Vessel,
     pub thrusters: Vec<Thruster>,
+    pub fins: Vec<Fin>,
     /// The file name (or `<catalogue otter>`) for errors.
     pub origin: String,
     /// Its YAML text, for error lines.
@@ -317,6 +349,9 @@ pub struct LoadedVessel {
 impl LoadedVessel {
     pub fn thruster_names(&self) -> Vec<String> {
         self.thrusters.iter().map(|t| t.name.clone()).collect()
+    }
+    pub fn fin_names(&self) -> Vec<String> {
+        self.fins.iter().map(|f| f.name.clone()).collect()
     }
 }
 
@@ -751,10 +786,73 @@ impl VesselConfig {
             });
         }
 
+        // Fins.
+        let mut fins = Vec::with_capacity(self.fins.len());
+        for (i, f) in self.fins.iter().enumerate() {
+            let p = format!("fins[{i}]");
+            if f.name.is_empty() {
+                return Err(err(
+                    &format!("{p}.name"),
+                    "expected a non-empty name".into(),
+                ));
+            }
+            if self.fins[..i].iter().any(|o| o.name == f.name) {
+                return Err(err(
+                    &format!("{p}.name"),
+                    format!("duplicate fin name `{}`", f.name),
+                ));
+            }
+            let unit = |key: &str, v: [f64; 3]| -> Result<Vector3, ConfigError> {
+                let d = finite3(&format!("{p}.{key}"), v)?;
+                if d.norm() < 1e-12 {
+                    return Err(err(
+                        &format!("{p}.{key}"),
+                        "expected a non-zero vector".into(),
+                    ));
+                }
+                Ok(d.normalize())
+            };
+            let span = unit("span_axis", f.span_axis)?;
+            let lift = unit("lift_direction", f.lift_direction)?;
+            if span.dot(&lift).abs() > 1e-6 {
+                return Err(err(
+                    &format!("{p}.lift_direction"),
+                    format!(
+                        "expected a direction normal to span_axis (the lift is across the span), got cos = {:.4}",
+                        span.dot(&lift)
+                    ),
+                ));
+            }
+            let area = positive(&format!("{p}.area_m2"), f.area_m2)?;
+            let slope = positive(&format!("{p}.lift_slope_per_rad"), f.lift_slope_per_rad)?;
+            if !(f.max_angle_deg.is_finite() && f.max_angle_deg > 0.0 && f.max_angle_deg <= 90.0) {
+                return Err(err(
+                    &format!("{p}.max_angle_deg"),
+                    format!("expected 0 < max_angle_deg <= 90, got {}", f.max_angle_deg),
+                ));
+            }
+            if !(f.time_constant_s.is_finite() && f.time_constant_s >= 0.0) {
+                return Err(err(
+                    &format!("{p}.time_constant_s"),
+                    format!("expected >= 0, got {}", f.time_constant_s),
+                ));
+            }
+            fins.push(Fin {
+                name: f.name.clone(),
+                position_m: finite3(&format!("{p}.position_m"), f.position_m)?,
+                span_axis: span,
+                lift_direction: lift,
+                lift_coefficient: 0.5 * rho * area * slope,
+                max_angle_rad: f.max_angle_deg.to_radians(),
+                time_constant_s: f.time_constant_s,
+            });
+        }
+
         Ok(LoadedVessel {
             config: self,
             vessel,
             thrusters,
+            fins,
             origin: origin.to_string(),
             text: text.to_string(),
             prefix: prefix.to_string(),

@@ -187,6 +187,9 @@ pub fn header(sim: &Simulator) -> String {
             cols.push(format!("{}_{suffix}", t.name));
         }
     }
+    for f in sim.fins() {
+        cols.push(format!("{}_deflection", f.name));
+    }
     for l in LOADS {
         for d in DOF {
             cols.push(format!("{l}_{d}"));
@@ -215,6 +218,9 @@ fn write_row<W: Write>(out: &mut W, s: &State, o: &StepOutput) -> std::io::Resul
     }
     for t in &s.thrusters {
         write!(out, ",{},{},{}", t.speed, t.angle_rad, t.thrust_n)?;
+    }
+    for a in &s.fin_angles_rad {
+        write!(out, ",{a}")?;
     }
     let l = &o.loads;
     for load in [

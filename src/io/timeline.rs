@@ -3,7 +3,8 @@
 //!
 //! At each tick, before stepping, `Timeline::apply(time_s, ...)` applies every event with
 //! `at_s <= time_s` not yet applied, in time order:
-//! - thruster speed / azimuth commands and the held tau replace the values in `Commands`;
+//! - thruster speed / azimuth commands, fin deflections and the held tau replace the values
+//!   in `Commands`;
 //! - a wrench is added to `Commands::tau_body` when it starts and subtracted when its
 //!   duration is over (so it composes with whatever tau the caller holds);
 //! - thruster failures and restorations go to the simulator;
@@ -91,6 +92,9 @@ impl Timeline {
         if commands.thruster_angle_rad.len() < n_thrusters {
             commands.thruster_angle_rad.resize(n_thrusters, 0.0);
         }
+        if commands.fin_angle_rad.len() < sim.fins().len() {
+            commands.fin_angle_rad.resize(sim.fins().len(), 0.0);
+        }
         let mut applied = Applied::default();
         while let Some(ev) = self.events.get(self.next) {
             if ev.at_s > time_s + EPS_S {
@@ -101,6 +105,9 @@ impl Timeline {
             }
             for &(j, v) in &ev.thruster_angle_rad {
                 commands.thruster_angle_rad[j] = v;
+            }
+            for &(j, v) in &ev.fin_angle_rad {
+                commands.fin_angle_rad[j] = v;
             }
             if let Some(tau) = ev.tau_body {
                 // The held tau is replaced; wrenches in force stay on top of it.

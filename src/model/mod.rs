@@ -1,6 +1,7 @@
 //! The pure physics: no I/O, no async, no allocation inside a step.
 
 pub mod environment;
+pub mod fins;
 pub mod integrator;
 pub mod kinematics;
 pub mod rng;

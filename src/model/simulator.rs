@@ -20,6 +20,7 @@
 use nalgebra::SVector;
 
 use super::environment::{Environment, EnvironmentSample};
+use super::fins::Fin;
 use super::integrator::{self, Method, Stage};
 use super::kinematics::{
     euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_and_t_zyx,
@@ -47,6 +48,8 @@ pub struct State {
     pub attitude_wxyz: [f64; 4],
     /// Per-thruster actuator state, in the vessel file's order.
     pub thrusters: Vec<ThrusterState>,
+    /// Per-fin deflection, rad, in the vessel file's order.
+    pub fin_angles_rad: Vec<f64>,
 }
 
 impl State {
@@ -60,6 +63,7 @@ impl State {
             nu_dot: Vector6::zeros(),
             attitude_wxyz: quaternion_from_euler(eta[3], eta[4], eta[5]),
             thrusters: Vec::new(),
+            fin_angles_rad: Vec::new(),
         }
     }
 
@@ -93,6 +97,9 @@ pub struct Commands {
     pub thruster_speed: Vec<f64>,
     /// Azimuth-angle command per thruster (vessel file order), rad; ignored for fixed ones.
     pub thruster_angle_rad: Vec<f64>,
+    /// Deflection command per fin (vessel file order), rad: saturated to the fin's limit;
+    /// a missing entry means 0, a non-finite one holds the deflection.
+    pub fin_angle_rad: Vec<f64>,
 }
 
 /// The loads that produced a step, all in BODY at CO, [N, N, N, N m, N m, N m], evaluated
@@ -107,7 +114,8 @@ pub struct Loads {
     pub drift: Vector6,
     /// The current's share of the hydrodynamic load: hydro(nu_r) - hydro(nu).
     pub current: Vector6,
-    /// What the thrusters and the direct tau command delivered (sum_i [d_i; r_i x d_i] f_i + tau).
+    /// What the actuators and the direct tau command delivered: thrusters
+    /// (sum_i [d_i; r_i x d_i] f_i), fins (their lift and drag) and tau.
     pub thrust: Vector6,
     /// wind + waves + drift + current.
     pub environment: Vector6,
@@ -155,11 +163,22 @@ struct ThrusterStep {
     decay_end: f64,
 }
 
-/// A vessel, its thrusters and environment, the state, and one fixed step.
+/// Per-fin values held over one step (allocated once, reused).
+#[derive(Clone, Copy, Debug, Default)]
+struct FinStep {
+    angle0: f64,
+    command: f64,
+    /// exp(-t/T) at 0, h/2 and h.
+    decay: [f64; 3],
+}
+
+/// A vessel, its thrusters, fins and environment, the state, and one fixed step.
 pub struct Simulator {
     vessel: Vessel,
     thrusters: Vec<Thruster>,
     thruster_steps: Vec<ThrusterStep>,
+    fins: Vec<Fin>,
+    fin_steps: Vec<FinStep>,
     environment: Environment,
     state: State,
     initial: State,
@@ -205,6 +224,8 @@ impl Simulator {
             vessel,
             thrusters,
             thruster_steps,
+            fins: Vec::new(),
+            fin_steps: Vec::new(),
             environment,
             epoch_s: initial.time_s,
             steps: 0,
@@ -214,6 +235,34 @@ impl Simulator {
             method: Method::Rk4,
             output: StepOutput::default(),
         }
+    }
+
+    /// The vessel's fins (control surfaces), in its file's order; their deflections start
+    /// at the initial state's (zero where it has none), held within their limits.
+    pub fn with_fins(mut self, fins: Vec<Fin>) -> Self {
+        let h = self.step_s;
+        self.fin_steps = fins
+            .iter()
+            .map(|f| FinStep {
+                decay: [f.decay(0.0), f.decay(0.5 * h), f.decay(h)],
+                ..FinStep::default()
+            })
+            .collect();
+        for st in [&mut self.initial, &mut self.state] {
+            st.fin_angles_rad.resize(fins.len(), 0.0);
+            for (a, f) in st.fin_angles_rad.iter_mut().zip(&fins) {
+                *a = a.clamp(-f.max_angle_rad, f.max_angle_rad);
+            }
+        }
+        self.fins = fins;
+        self
+    }
+    pub fn fins(&self) -> &[Fin] {
+        &self.fins
+    }
+    /// The index of the fin called `name` (vessel file order).
+    pub fn fin_index(&self, name: &str) -> Option<usize> {
+        self.fins.iter().position(|f| f.name == name)
     }
 
     /// Use another integration scheme (RK4 is the default).
@@ -256,6 +305,7 @@ impl Simulator {
         self.state
             .thrusters
             .resize(self.thrusters.len(), ThrusterState::default());
+        self.state.fin_angles_rad.resize(self.fins.len(), 0.0);
         if self.vessel.attitude == AttitudeRepresentation::Euler {
             let e = &self.state.eta;
             self.state.attitude_wxyz = quaternion_from_euler(e[3], e[4], e[5]);
@@ -331,6 +381,12 @@ impl Simulator {
                 .unwrap_or(st.angle_rad);
         }
 
+        for (i, (fs, fin)) in self.fin_steps.iter_mut().zip(&self.fins).enumerate() {
+            fs.angle0 = self.state.fin_angles_rad[i];
+            let c = commands.fin_angle_rad.get(i).copied().unwrap_or(0.0);
+            fs.command = fin.angle_command(c, fs.angle0);
+        }
+
         // A vessel with zero-speed current coefficients (39)-(41) takes the current as the
         // load `tau_current` instead of through nu_r (counting it twice otherwise).
         let relative_current = self.environment.current_via_relative_velocity();
@@ -362,7 +418,9 @@ impl Simulator {
         let vessel = &self.vessel;
         let thrusters = &self.thrusters;
         let steps = &self.thruster_steps;
-        let tau_thrusters0 = thruster_load(thrusters, steps, Stage::Start, h);
+        let (fins, fin_steps) = (&self.fins, &self.fin_steps);
+        let tau_thrusters0 = thruster_load(thrusters, steps, Stage::Start, h)
+            + fin_load(fins, fin_steps, Stage::Start, &(s.nu - nu_c0));
         let loads = Loads {
             wind: sample.tau_wind,
             waves: sample.tau_waves,
@@ -389,7 +447,9 @@ impl Simulator {
             let omega = nu.fixed_rows::<3>(3).into_owned();
             let eta = eta_of(x, quaternion, needs_angles, &rot);
             let (nu_c, nu_c_dot) = current_in_body(&rot, &current_ned, &omega);
-            let tau = tau_held + thruster_load(thrusters, steps, stage, h);
+            let tau = tau_held
+                + thruster_load(thrusters, steps, stage, h)
+                + fin_load(fins, fin_steps, stage, &(nu - nu_c));
             let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
             let p_dot = rot * nu.fixed_rows::<3>(0);
             let mut dx = X::zeros();
@@ -469,6 +529,9 @@ impl Simulator {
             s.angle_rad = th.angle_after(ts.angle0, ts.angle_command, h);
             s.thrust_n = th.thrust_n(s.speed);
         }
+        for (fs, a) in self.fin_steps.iter().zip(st.fin_angles_rad.iter_mut()) {
+            *a = fs.command + (fs.angle0 - fs.command) * fs.decay[2];
+        }
         let mut loads = loads;
         loads.environment = loads.wind + loads.waves + loads.drift + loads.current;
         self.output.loads = loads;
@@ -540,6 +603,23 @@ fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h
         let speed = ts.command + (ts.speed0 - ts.command) * decay;
         let angle = th.angle_after(ts.angle0, ts.angle_command, stage.offset_s(h));
         tau += th.generalized_force(th.thrust_n(speed), angle);
+    }
+    tau
+}
+
+/// Sum of fin loads at a stage of the step in the relative flow `nu_r`, deflections in
+/// closed form.
+#[inline]
+fn fin_load(fins: &[Fin], steps: &[FinStep], stage: Stage, nu_r: &Vector6) -> Vector6 {
+    let k = match stage {
+        Stage::Start => 0,
+        Stage::Mid => 1,
+        Stage::End => 2,
+    };
+    let mut tau = Vector6::zeros();
+    for (fin, fs) in fins.iter().zip(steps) {
+        let angle = fs.command + (fs.angle0 - fs.command) * fs.decay[k];
+        tau += fin.generalized_force(angle, nu_r);
     }
     tau
 }

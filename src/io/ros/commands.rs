@@ -14,9 +14,11 @@ use crate::model::Vector6;
 pub struct Inbox {
     /// The newest ROS command per input (tau in BODY FRD, speeds, azimuth angles).
     pub commands: Commands,
-    /// Which thrusters' speed / angle ROS has commanded: those override the scenario's.
+    /// Which thrusters' speed / angle (fins' deflection) ROS has commanded: those override
+    /// the scenario's.
     pub speed_set: Vec<bool>,
     pub angle_set: Vec<bool>,
+    pub fin_set: Vec<bool>,
     /// Simulation time (ns since the run's start) of the newest valid command.
     pub last_rx_ns: Option<i64>,
     /// Newest stamp (ns, the /clock's time base) carried by a stamped command:
@@ -36,7 +38,7 @@ pub struct Shared {
 }
 
 impl Shared {
-    pub fn new(n_thrusters: usize) -> Self {
+    pub fn new(n_thrusters: usize, n_fins: usize) -> Self {
         Self {
             inbox: Arc::new((
                 Mutex::new(Inbox {
@@ -44,9 +46,11 @@ impl Shared {
                         tau_body: Vector6::zeros(),
                         thruster_speed: vec![0.0; n_thrusters],
                         thruster_angle_rad: vec![0.0; n_thrusters],
+                        fin_angle_rad: vec![0.0; n_fins],
                     },
                     speed_set: vec![false; n_thrusters],
                     angle_set: vec![false; n_thrusters],
+                    fin_set: vec![false; n_fins],
                     last_rx_ns: None,
                     answered_ns: i64::MIN,
                     received: 0,
@@ -132,7 +136,7 @@ mod tests {
 
     #[test]
     fn invalid_commands_are_counted_not_applied() {
-        let s = Shared::new(2);
+        let s = Shared::new(2, 0);
         s.offer(false, None, |c| c.commands.tau_body[0] = f64::NAN);
         s.offer(true, Some(5), |c| c.commands.tau_body[0] = 3.0);
         let g = s.inbox.0.lock().unwrap();

@@ -20,18 +20,29 @@ pub struct ThrusterInfo {
     pub direction_frd: Vector3,
 }
 
+/// What the node needs to know about one fin (vessel file order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FinInfo {
+    /// Name from the vessel file; topic `fins/<name>/cmd`.
+    pub name: String,
+    /// Deflection limit, rad.
+    pub max_angle_rad: f64,
+}
+
 pub trait SimHost: Send {
     /// Fixed step, s.
     fn step_s(&self) -> f64;
     /// Advance one loop tick with the ROS `commands` held over it. The scenario's own
     /// commands and timeline apply underneath: ROS tau adds to the scenario's tau (timeline
-    /// wrenches are disturbances), and a thruster's ROS speed/angle replaces the scenario's
-    /// once `speed_set[i]` / `angle_set[i]` (ROS has commanded it).
+    /// wrenches are disturbances), and a thruster's ROS speed/angle (a fin's deflection)
+    /// replaces the scenario's once `speed_set[i]` / `angle_set[i]` (`fin_set[i]`): ROS has
+    /// commanded it.
     fn step(
         &mut self,
         commands: &Commands,
         speed_set: &[bool],
         angle_set: &[bool],
+        fin_set: &[bool],
     ) -> Result<(), SimError>;
     fn state(&self) -> &State;
     fn output(&self) -> &StepOutput;
@@ -39,6 +50,7 @@ pub trait SimHost: Send {
     /// parameters set stay).
     fn reset(&mut self) -> Result<(), String>;
     fn thrusters(&self) -> Vec<ThrusterInfo>;
+    fn fins(&self) -> Vec<FinInfo>;
     /// The settable parameters (dotted names) with their current values.
     fn parameters(&self) -> Vec<(String, ParameterValue)>;
     /// Set several parameters at once, all or nothing, validated together like the scenario

@@ -47,12 +47,18 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     let plan = Plan::new(&settings)
         .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;
     let names = scenario.thruster_names();
+    let fins = scenario.vessel.fin_names();
     let summary = format!(
-        "scenario {}\n  vessel: {} with {} thruster(s) [{}]\n  simulation: {:?} at {} Hz ({} substep(s)), seed {}, {}, {} timeline event(s)\n  {}",
+        "scenario {}\n  vessel: {} with {} thruster(s) [{}]{}\n  simulation: {:?} at {} Hz ({} substep(s)), seed {}, {}, {} timeline event(s)\n  {}",
         scenario.origin,
         scenario.vessel_name(),
         names.len(),
         names.join(", "),
+        if fins.is_empty() {
+            String::new()
+        } else {
+            format!(" and {} fin(s) [{}]", fins.len(), fins.join(", "))
+        },
         sim.mode,
         sim.rate_hz,
         sim.substeps,

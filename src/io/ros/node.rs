@@ -368,7 +368,8 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     };
 
     // --- commands -------------------------------------------------------------------
-    let shared = Shared::new(thrusters.len());
+    let fins = host.fins();
+    let shared = Shared::new(thrusters.len(), fins.len());
     let n = thrusters.len();
     let azimuth_idx: Vec<usize> = thrusters
         .iter()
@@ -477,6 +478,40 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                 )
             });
         }
+    }
+
+    // Fins: deflections in rad, positive as the vessel file's lift_direction says (the same
+    // in ENU/FLU and NED/FRD: a deflection is the fin's own coordinate, not a frame's).
+    let n_fins = fins.len();
+    subscribe!(Float64MultiArray, "fins/cmd", |m| {
+        let valid = m.data.len() == n_fins && m.data.iter().all(|v| v.is_finite());
+        let stamp = m
+            .layout
+            .dim
+            .first()
+            .and_then(|d| parse_label_stamp(&d.label));
+        let data = m.data;
+        (
+            valid,
+            stamp,
+            Box::new(move |c| {
+                c.commands.fin_angle_rad.copy_from_slice(&data);
+                c.fin_set.iter_mut().for_each(|s| *s = true);
+            }),
+        )
+    });
+    for (i, f) in fins.iter().enumerate() {
+        subscribe!(Float64, format!("fins/{}/cmd", f.name), |m| {
+            let v = m.data;
+            (
+                v.is_finite(),
+                None,
+                Box::new(move |c| {
+                    c.commands.fin_angle_rad[i] = v;
+                    c.fin_set[i] = true;
+                }),
+            )
+        });
     }
 
     // --- services and parameters ------------------------------------------------------
@@ -1467,22 +1502,33 @@ impl Loop {
                     stats.watchdog_trips += 1;
                     *watchdog_tripped = true;
                 }
-                // Every thruster stops (the scenario's held speeds too) and tau is zero.
+                // Every thruster stops (the scenario's held speeds too), tau is zero and the
+                // fins go neutral.
                 let mut c = g.commands.clone();
                 c.tau_body.fill(0.0);
                 c.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
+                c.fin_angle_rad.iter_mut().for_each(|a| *a = 0.0);
                 let all = vec![true; c.thruster_speed.len()];
-                (c, all, g.angle_set.clone())
+                let all_fins = vec![true; c.fin_angle_rad.len()];
+                (c, all, g.angle_set.clone(), all_fins)
             } else {
                 if *watchdog_tripped && g.last_rx_ns.is_some() {
                     info!("commands resumed");
                 }
                 *watchdog_tripped = false;
-                (g.commands.clone(), g.speed_set.clone(), g.angle_set.clone())
+                (
+                    g.commands.clone(),
+                    g.speed_set.clone(),
+                    g.angle_set.clone(),
+                    g.fin_set.clone(),
+                )
             }
         };
         let t_step = Instant::now();
-        if let Err(e) = self.host.step(&commands.0, &commands.1, &commands.2) {
+        if let Err(e) = self
+            .host
+            .step(&commands.0, &commands.1, &commands.2, &commands.3)
+        {
             error!("simulation fault, paused: {e}");
             *fault = Some(e.to_string());
             return;
@@ -1524,6 +1570,8 @@ impl Loop {
                     g.commands.thruster_speed.iter_mut().for_each(|s| *s = 0.0);
                     g.speed_set.iter_mut().for_each(|s| *s = false);
                     g.angle_set.iter_mut().for_each(|s| *s = false);
+                    g.commands.fin_angle_rad.iter_mut().for_each(|a| *a = 0.0);
+                    g.fin_set.iter_mut().for_each(|s| *s = false);
                     g.last_rx_ns = None;
                     drop(g);
                     self.sync_params(true); // the timeline's environment changes are undone

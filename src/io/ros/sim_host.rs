@@ -9,7 +9,7 @@
 
 use ros2_client::ParameterValue;
 
-use super::host::{SimHost, ThrusterInfo};
+use super::host::{FinInfo, SimHost, ThrusterInfo};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
 use crate::io::timeline::Timeline;
@@ -73,6 +73,7 @@ impl SimHost for ScenarioHost {
         commands: &Commands,
         speed_set: &[bool],
         angle_set: &[bool],
+        fin_set: &[bool],
     ) -> Result<(), SimError> {
         for _ in 0..self.substeps {
             let t = self.sim.time_s() - self.timeline_origin_s;
@@ -99,6 +100,13 @@ impl SimHost for ScenarioHost {
                     commands.thruster_angle_rad[i]
                 } else {
                     sc.thruster_angle_rad[i]
+                };
+            }
+            for (i, a) in eff.fin_angle_rad.iter_mut().enumerate() {
+                *a = if fin_set[i] {
+                    commands.fin_angle_rad[i]
+                } else {
+                    sc.fin_angle_rad[i]
                 };
             }
             self.sim.step(&self.effective)?;
@@ -171,6 +179,17 @@ impl SimHost for ScenarioHost {
                     Orientation::Fixed { direction } => *direction,
                     Orientation::Azimuth { .. } => Vector3::new(1.0, 0.0, 0.0),
                 },
+            })
+            .collect()
+    }
+
+    fn fins(&self) -> Vec<FinInfo> {
+        self.sim
+            .fins()
+            .iter()
+            .map(|f| FinInfo {
+                name: f.name.clone(),
+                max_angle_rad: f.max_angle_rad,
             })
             .collect()
     }

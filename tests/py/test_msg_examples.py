@@ -14,6 +14,8 @@ TYPES = {
     "thrusters_cmd.yaml": "std_msgs/msg/Float64MultiArray",
     "thruster_cmd.yaml": "std_msgs/msg/Float64",
     "thruster_angle.yaml": "std_msgs/msg/Float64",
+    "fins_cmd.yaml": "std_msgs/msg/Float64MultiArray",
+    "fin_cmd.yaml": "std_msgs/msg/Float64",
 }
 TS = get_typestore(Stores.ROS2_JAZZY)
 

@@ -1,0 +1,73 @@
+"""Fins over DDS: the REMUS 100's rudder and stern planes, commanded on `fins/<name>/cmd`
+and `fins/cmd` (rad, positive as the vessel file's lift_direction), deliver the lift the
+vessel file gives (on wrench/thrust, in FLU), turn the vehicle, and NaN or wrong-length
+fin commands are dropped and counted."""
+
+import math
+import time
+
+import ros_types as rt
+import vessel_files
+from conftest import COLLECT_QOS, Peer, scenario_yaml
+
+NS = "/remus"
+CRUISE = "initial: {nu: {u_mps: 1.5}}\ncommands:\n  thruster_speed: {propeller: 125}\n"
+
+
+def _stamp(h):
+    return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
+
+
+def test_rudder_lift_turns_the_remus_and_bad_fin_commands_are_dropped(sim):
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, vessel="remus100", namespace=NS) + CRUISE)
+    p = node.peer
+    thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
+    odom = p.reader(f"{NS}/odom", rt.Odometry, qos=COLLECT_QOS)
+    diag = p.reader("/diagnostics", rt.DiagnosticArray, qos=COLLECT_QOS)
+    rudder = p.writer(f"{NS}/fins/rudder/cmd", rt.Float64)
+    both = p.writer(f"{NS}/fins/cmd", rt.Float64MultiArray)
+    for e in (thrust, odom, diag, rudder, both):
+        Peer.wait_matched(e)
+    fin = {f["name"]: f for f in vessel_files.load("remus100")["fins"]}["rudder"]
+    rho = vessel_files.load("remus100")["water_density_kg_m3"]
+    q_per_u2 = 0.5 * rho * fin["area_m2"] * fin["lift_slope_per_rad"]
+    x_r = fin["position_m"][0]
+
+    delta = 0.1
+    for _ in range(30):  # 1.5 s: fifteen time constants, the deflection has settled
+        rudder.write(rt.Float64(delta))
+        time.sleep(0.05)
+    for r in (thrust, odom):  # what came before the deflection settled
+        while r.take(N=1000):
+            pass
+    got = Peer.collect({"w": thrust, "o": odom}, 0.5)
+    rudder.write(rt.Float64(delta))
+    # The loads of the step from t_k are published at t_k+1: pair each with the odometry of t_k.
+    odoms = {_stamp(o.header): o.twist.twist for o in got["o"]}
+    pairs = 0
+    for w in got["w"]:
+        tw = odoms.get(_stamp(w.header) - 20_000_000)
+        if tw is None:
+            continue
+        u, v_frd = tw.linear.x, -tw.linear.y
+        q = q_per_u2 * (u * u + v_frd * v_frd)
+        y_frd = -q * delta  # lift along the file's lift_direction [0, -1, 0]
+        # FLU: y = -y_FRD; torque z = -N_FRD with N = x_r Y (r x F).
+        assert abs(w.wrench.force.y - (-y_frd)) < 1e-6 * abs(y_frd), (w.wrench.force.y, -y_frd)
+        assert abs(w.wrench.torque.z - (-x_r * y_frd)) < 1e-6 * abs(x_r * y_frd)
+        pairs += 1
+    assert pairs >= 10, pairs
+    o = Peer.latest(odom).twist.twist
+    assert o.angular.z < -0.02, f"a positive rudder turns to starboard: negative yaw rate in FLU ({o.angular.z})"
+
+    both.write(rt.Float64MultiArray(data=[0.1, 0.0, 0.0]))  # three values for two fins
+    both.write(rt.Float64MultiArray(data=[math.nan, 0.0]))
+    rudder.write(rt.Float64(math.inf))
+    both.write(rt.Float64MultiArray(data=[delta, 0.0]))  # valid: keeps the watchdog quiet
+    time.sleep(0.3)
+    while diag.take(N=1000):  # reports from before
+        pass
+    d = Peer.take_until(diag, count=1, timeout=3)[0]  # the next 1 Hz report
+    v = {kv.key: kv.value for kv in d.status[0].values}
+    assert int(v["commands_dropped"]) == 3, v
+    assert Peer.latest(odom).twist.twist.angular.z < -0.02, "the valid array holds the rudder"

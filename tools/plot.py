@@ -9,7 +9,8 @@ clockwise from North, whatever frames the simulator published in):
   track.png            North-East track, start, end and the position setpoint
   heading_speed.png    heading and speed against their setpoints, heading error
   environment.png      each environment wrench (wind, waves, drift, current): X, Y, N
-  thrusters.png        thruster commands (per-thruster topics or the array), cmd_wrench
+  thrusters.png        thruster commands (per-thruster topics or the array), cmd_wrench, and
+                       fin deflections (CSV) or commands (fins/<name>/cmd) when the craft has fins
 Bags are read with `rosbags` (any ROS 2 distro's type store; default Jazzy). Odometry in ENU/FLU
 (REP 103, the default) is turned into NED/FRD; frame ids ending in `_ned`/`_frd` are taken as is.
 Messages without a header (thruster commands, cmd_wrench) are put on the simulation time axis
@@ -64,6 +65,7 @@ def load_bag(path: Path, namespace: str | None = None, distro: str = "jazzy") ->
     store = get_typestore({"jazzy": Stores.ROS2_JAZZY, "humble": Stores.ROS2_HUMBLE}[distro])
     ns = "" if not namespace else "/" + namespace.strip("/")
     odom, loads, clock, cmds, arrays, wrench_cmd = [], {w: [] for w in WRENCHES}, [], {}, [], []
+    fin_cmds = {}
     with Reader(path) as reader:
         for conn, bag_ns, raw in reader.messages():
             topic = conn.topic
@@ -82,6 +84,9 @@ def load_bag(path: Path, namespace: str | None = None, distro: str = "jazzy") ->
             elif conn.msgtype == "std_msgs/msg/Float64" and rel.startswith("thrusters/") and rel.endswith("/cmd"):
                 m = store.deserialize_cdr(raw, conn.msgtype)
                 cmds.setdefault(rel.split("/")[1], []).append((bag_ns, m.data))
+            elif conn.msgtype == "std_msgs/msg/Float64" and rel.startswith("fins/") and rel.endswith("/cmd"):
+                m = store.deserialize_cdr(raw, conn.msgtype)
+                fin_cmds.setdefault(rel.split("/")[1], []).append((bag_ns, m.data))
             elif conn.msgtype == "std_msgs/msg/Float64MultiArray" and rel == "thrusters/cmd":
                 m = store.deserialize_cdr(raw, conn.msgtype)
                 arrays.append((bag_ns, np.asarray(m.data, dtype=float)))
@@ -104,6 +109,9 @@ def load_bag(path: Path, namespace: str | None = None, distro: str = "jazzy") ->
     for name, rows in sorted(cmds.items()):
         t, v = np.array(rows).T
         cols[f"cmd_{name}_t"], cols[f"cmd_{name}"] = to_sim(t), v
+    for name, rows in sorted(fin_cmds.items()):
+        t, v = np.array(rows).T
+        cols[f"fincmd_{name}_t"], cols[f"fincmd_{name}"] = to_sim(t), v
     if arrays:
         width = max(len(a) for _, a in arrays)
         t = to_sim(np.array([b for b, _ in arrays], dtype=float))
@@ -239,7 +247,19 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
     fig.suptitle(f"{title} environment loads, body frame FRD".strip())
     figs["environment.png"] = fig
 
-    fig, axes = plt.subplots(2, 1, figsize=(8.0, 5.5), sharex=True)
+    # Fins (control surfaces): deflections from a CSV, commands from a bag.
+    fin_defl = sorted(k[: -len("_deflection")] for k in run if k.endswith("_deflection"))
+    fin_cmd = sorted(k[len("fincmd_"):-2] for k in run if k.startswith("fincmd_") and k.endswith("_t"))
+    fins = bool(fin_defl or fin_cmd)
+    fig, axes = plt.subplots(3 if fins else 2, 1, figsize=(8.0, 7.5 if fins else 5.5), sharex=True)
+    if fins:
+        for name in fin_cmd:
+            axes[2].plot(*_gapped(run[f"fincmd_{name}_t"], np.degrees(run[f"fincmd_{name}"])), lw=0.9,
+                         label=f"{name} command")
+        for name in fin_defl:
+            axes[2].plot(t, np.degrees(run[f"{name}_deflection"]), lw=0.9, label=f"{name} deflection")
+        axes[2].set_ylabel("fin (deg)")
+        axes[2].legend(loc="best")
     cmd_names = sorted(k[4:-2] for k in run if k.startswith("cmd_") and k.endswith("_t") and k != "cmd_wrench_t")
     csv_names = sorted(k[: -len("_speed")] for k in run if k.endswith("_speed"))
     for name in cmd_names:
@@ -266,7 +286,7 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
     for ax in axes:
         ax.grid(True, alpha=0.4)
     axes[-1].set_xlabel("time (s)")
-    fig.suptitle(f"{title} thruster and wrench commands".strip())
+    fig.suptitle(f"{title} thruster{', fin' if fins else ''} and wrench commands".strip())
     figs["thrusters.png"] = fig
     return figs
 

@@ -159,3 +159,25 @@ def test_a_bag_without_odometry_is_refused_with_its_name(tmp_path):
         w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=store)
     with pytest.raises(ValueError, match="empty.*Odometry"):
         plot.load(tmp_path / "empty")
+
+
+def test_fin_deflections_of_a_batch_run_are_plotted(tmp_path):
+    """The REMUS 100 transit (rudder +10 deg from 30 to 50 s) as `vessel-sim batch` writes
+    it: the thrusters figure gains a fin panel with each fin's deflection in degrees."""
+    import subprocess
+
+    from conftest import REPO, sim_binary
+
+    csv = tmp_path / "remus.csv"
+    with open(csv, "w") as f:
+        subprocess.run([str(sim_binary()), "batch", str(REPO / "config/scenarios/remus100_transit.yaml"),
+                        "--duration", "60", "--every", "10"], stdout=f, check=True)
+    run = plot.load(csv)
+    figs = plot.make_figures(run)
+    axes = figs["thrusters.png"].axes
+    assert len(axes) == 3 and axes[2].get_ylabel() == "fin (deg)"
+    lines = {ln.get_label(): ln for ln in axes[2].lines}
+    assert set(lines) == {"rudder deflection", "stern_planes deflection"}
+    t, rudder = lines["rudder deflection"].get_xdata(), lines["rudder deflection"].get_ydata()
+    assert rudder[(t > 40) & (t < 50)] == pytest.approx(10.0, abs=1e-6)
+    assert np.abs(rudder[t < 30]).max() == 0.0

@@ -17,6 +17,7 @@ initial:
   nu: {u_mps: 0.0, v_mps: 0.0, w_mps: 0.0, p_deg_s: 0.0, q_deg_s: 0.0, r_deg_s: 0.0}
 
 environment:
+  ramp_s: 10.0                  # the wind, sea and current build up over the first 10 s
   wind:
     speed_mps: 6.0              # moderate breeze at 10 m
     direction_from_deg: 45.0    # from the north-east

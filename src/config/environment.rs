@@ -111,12 +111,20 @@ fn is_default<T: Default + PartialEq>(x: &T) -> bool {
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentConfig {
+    /// Start-up ramp, s: wind and current speeds and wave amplitudes build up from 0 over
+    /// this time with (1 - cos(pi t / ramp_s)) / 2 (0: full strength at once).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub ramp_s: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<WindConfig>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub waves: Option<WavesConfig>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current: Option<CurrentConfig>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn default_air_density() -> f64 {
@@ -969,7 +977,15 @@ pub fn build_environment_with_current_load(
     origin: &str,
     text: &str,
 ) -> Result<Environment, ConfigError> {
-    let mut env = Environment::calm();
+    if !(cfg.ramp_s.is_finite() && cfg.ramp_s >= 0.0) {
+        return Err(ConfigError::at(
+            origin,
+            text,
+            "environment.ramp_s",
+            format!("expected a duration >= 0 s, got {}", cfg.ramp_s),
+        ));
+    }
+    let mut env = Environment::calm().with_ramp(cfg.ramp_s);
     // The vessel's sections are checked even when the scenario has no wind or current.
     let wind_coefficients = vessel_wind
         .map(|vw| vw.build("<vessel file>", "", "wind"))

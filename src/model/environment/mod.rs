@@ -62,6 +62,10 @@ pub struct Environment {
     waves: Option<Waves>,
     current: Option<CurrentModel>,
     current_load: Option<ZeroSpeedCurrentLoad>,
+    /// Start-up ramp, s (0: full strength at once).
+    ramp_s: f64,
+    /// Time of the first sample: the ramp runs from there.
+    ramp_origin_s: Option<f64>,
 }
 
 impl Environment {
@@ -84,6 +88,27 @@ impl Environment {
     pub fn with_current(mut self, current: CurrentModel) -> Self {
         self.current = Some(current);
         self
+    }
+
+    /// Build up over `ramp_s` seconds from the first sample: wind and current speeds and the
+    /// wave amplitudes are scaled by r(t) = (1 - cos(pi t / ramp_s)) / 2, so the wind and
+    /// first-order wave loads grow as r^2 and r, the drift as r^2. The transient of a
+    /// sea switched on at full strength is avoided, as hydrodynamic time-domain codes do.
+    pub fn with_ramp(mut self, ramp_s: f64) -> Self {
+        self.ramp_s = ramp_s.max(0.0);
+        self
+    }
+
+    /// The ramp factor r at `time_s` (1 once the ramp is over or without one).
+    pub fn ramp_factor(&self, time_s: f64) -> f64 {
+        match self.ramp_origin_s {
+            Some(t0) if self.ramp_s > 0.0 => {
+                let x = ((time_s - t0) / self.ramp_s).clamp(0.0, 1.0);
+                0.5 * (1.0 - (std::f64::consts::PI * x).cos())
+            }
+            None if self.ramp_s > 0.0 => 0.0,
+            _ => 1.0,
+        }
     }
 
     /// Use the zero-speed current coefficients (39)-(41) instead of relative velocity.
@@ -131,29 +156,35 @@ impl Environment {
         if current_unchanged {
             self.current = old.current.clone();
         }
+        // A change does not restart the ramp.
+        self.ramp_origin_s = old.ramp_origin_s;
     }
 
     /// Sample the environment at `time_s` for a craft at `eta` moving with `nu`.
     /// Advances the Gauss-Markov processes by the time since the previous sample.
     pub fn sample(&mut self, time_s: f64, eta: &Vector6, nu: &Vector6) -> EnvironmentSample {
         let mut out = EnvironmentSample::default();
+        if self.ramp_origin_s.is_none() {
+            self.ramp_origin_s = Some(time_s);
+        }
+        let r = self.ramp_factor(time_s);
         if let Some(wind) = self.wind.as_mut() {
-            let (v, tau) = wind.sample(time_s, eta, nu);
+            let (v, tau) = wind.sample_scaled(time_s, eta, nu, r);
             out.wind_ned_mps = v;
             out.tau_wind = tau;
         }
         if let Some(current) = self.current.as_mut() {
-            out.current_ned_mps = current.advance(time_s);
+            out.current_ned_mps = current.advance(time_s) * r;
             if let Some(load) = &self.current_load {
                 out.tau_current = load.load(&out.current_ned_mps, eta[5]);
             }
         }
         if let Some(waves) = self.waves.as_mut() {
-            out.wave_elevation_m = waves.field.elevation(time_s, eta[0], eta[1]);
+            out.wave_elevation_m = r * waves.field.elevation(time_s, eta[0], eta[1]);
             if let Some(model) = waves.loads.as_mut() {
                 let l = model.evaluate(waves.field.components(), time_s, eta, nu);
-                out.tau_waves = l.first_order;
-                out.tau_drift = l.drift;
+                out.tau_waves = l.first_order * r;
+                out.tau_drift = l.drift * (r * r);
             }
         }
         out

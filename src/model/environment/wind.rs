@@ -111,8 +111,20 @@ impl WindModel {
     /// Air velocity in NED and the wind load in BODY at CO at `time_s`.
     #[inline]
     pub fn sample(&mut self, time_s: f64, eta: &Vector6, nu: &Vector6) -> (Vector3, Vector6) {
+        self.sample_scaled(time_s, eta, nu, 1.0)
+    }
+
+    /// `sample` with the wind speed scaled by `scale` (a start-up ramp): the load follows
+    /// the scaled relative wind.
+    pub fn sample_scaled(
+        &mut self,
+        time_s: f64,
+        eta: &Vector6,
+        nu: &Vector6,
+        scale: f64,
+    ) -> (Vector3, Vector6) {
         let (speed, direction) = self.advance(time_s);
-        let wind_ned = wind_velocity_ned(speed, direction);
+        let wind_ned = wind_velocity_ned(speed * scale, direction);
         let tau = match &self.coefficients {
             None => Vector6::zeros(),
             Some(c) => {

@@ -469,22 +469,24 @@ impl Scenario {
                 }
                 e.thruster_speed.push((j, v));
             }
-            for (name, &v) in &ev.thruster_angle_deg {
-                let path = format!("{p}.thruster_angle_deg.{name}");
-                let j = index(&path, name)?;
-                if !v.is_finite() {
-                    return Err(err(&path, "expected a finite angle, degrees".into()));
+            // Angles by name, degrees -> (index, rad).
+            let angles = |key: &str,
+                          by_name: &BTreeMap<String, f64>,
+                          find: &dyn Fn(&str, &str) -> Result<usize, ConfigError>|
+             -> Result<Vec<(usize, f64)>, ConfigError> {
+                let mut out = Vec::with_capacity(by_name.len());
+                for (name, &v) in by_name {
+                    let path = format!("{p}.{key}.{name}");
+                    let j = find(&path, name)?;
+                    if !v.is_finite() {
+                        return Err(err(&path, "expected a finite angle, degrees".into()));
+                    }
+                    out.push((j, v.to_radians()));
                 }
-                e.thruster_angle_rad.push((j, v.to_radians()));
-            }
-            for (name, &v) in &ev.fin_angle_deg {
-                let path = format!("{p}.fin_angle_deg.{name}");
-                let j = fin_index(&path, name)?;
-                if !v.is_finite() {
-                    return Err(err(&path, "expected a finite angle, degrees".into()));
-                }
-                e.fin_angle_rad.push((j, v.to_radians()));
-            }
+                Ok(out)
+            };
+            e.thruster_angle_rad = angles("thruster_angle_deg", &ev.thruster_angle_deg, &index)?;
+            e.fin_angle_rad = angles("fin_angle_deg", &ev.fin_angle_deg, &fin_index)?;
             if let Some(w) = &ev.wrench {
                 if !(w.duration_s.is_finite() && w.duration_s > 0.0) {
                     return Err(err(

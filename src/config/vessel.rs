@@ -681,18 +681,8 @@ impl VesselConfig {
         let mut thrusters = Vec::with_capacity(self.thrusters.len());
         for (i, t) in self.thrusters.iter().enumerate() {
             let p = format!("thrusters[{i}]");
-            if t.name.is_empty() {
-                return Err(err(
-                    &format!("{p}.name"),
-                    "expected a non-empty name".into(),
-                ));
-            }
-            if self.thrusters[..i].iter().any(|o| o.name == t.name) {
-                return Err(err(
-                    &format!("{p}.name"),
-                    format!("duplicate thruster name `{}`", t.name),
-                ));
-            }
+            let before = self.thrusters[..i].iter().map(|o| o.name.as_str());
+            check_name("thruster", &t.name, before).map_err(|m| err(&format!("{p}.name"), m))?;
             let position = finite3(&format!("{p}.position_m"), t.position_m)?;
             let orientation = match (&t.direction, &t.azimuth) {
                 (Some(dir), None) => {
@@ -790,18 +780,8 @@ impl VesselConfig {
         let mut fins = Vec::with_capacity(self.fins.len());
         for (i, f) in self.fins.iter().enumerate() {
             let p = format!("fins[{i}]");
-            if f.name.is_empty() {
-                return Err(err(
-                    &format!("{p}.name"),
-                    "expected a non-empty name".into(),
-                ));
-            }
-            if self.fins[..i].iter().any(|o| o.name == f.name) {
-                return Err(err(
-                    &format!("{p}.name"),
-                    format!("duplicate fin name `{}`", f.name),
-                ));
-            }
+            let before = self.fins[..i].iter().map(|o| o.name.as_str());
+            check_name("fin", &f.name, before).map_err(|m| err(&format!("{p}.name"), m))?;
             let unit = |key: &str, v: [f64; 3]| -> Result<Vector3, ConfigError> {
                 let d = finite3(&format!("{p}.{key}"), v)?;
                 if d.norm() < 1e-12 {
@@ -859,6 +839,22 @@ impl VesselConfig {
             base_dir: base_dir.to_path_buf(),
         })
     }
+}
+
+/// A thruster's or fin's name: non-empty, and not one of the names `before` it (its topics
+/// are named after it).
+fn check_name<'a>(
+    kind: &str,
+    name: &str,
+    mut before: impl Iterator<Item = &'a str>,
+) -> Result<(), String> {
+    if name.is_empty() {
+        return Err("expected a non-empty name".into());
+    }
+    if before.any(|o| o == name) {
+        return Err(format!("duplicate {kind} name `{name}`"));
+    }
+    Ok(())
 }
 
 /// An N x N matrix from rows, or what was wrong with its shape.

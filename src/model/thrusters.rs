@@ -44,6 +44,17 @@ impl ThrustCurve {
     }
 }
 
+/// exp(-dt/T), the error left after `dt_s` of a first-order lag of time constant
+/// `time_constant_s` (0: none left, the lag is instant).
+#[inline]
+pub fn first_order_decay(time_constant_s: f64, dt_s: f64) -> f64 {
+    if time_constant_s > 0.0 {
+        (-dt_s / time_constant_s).exp()
+    } else {
+        0.0
+    }
+}
+
 /// One thruster, as its vessel file describes it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Thruster {
@@ -105,11 +116,7 @@ impl Thruster {
     /// exp(-dt/T): the fraction of the speed error left after `dt` seconds.
     #[inline]
     pub fn speed_decay(&self, dt_s: f64) -> f64 {
-        if self.time_constant_s > 0.0 {
-            (-dt_s / self.time_constant_s).exp()
-        } else {
-            0.0
-        }
+        first_order_decay(self.time_constant_s, dt_s)
     }
 
     /// The azimuth angle after `dt_s` seconds turning from `angle_rad` toward `command_rad`

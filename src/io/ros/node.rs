@@ -225,6 +225,14 @@ type ParamTable = Arc<Mutex<Vec<(String, ParameterValue)>>>;
 /// heartbeat period of RustDDS (1 s), then time for the reader's ACKNACK and the repair.
 const EXIT_LINGER: Duration = Duration::from_millis(1500);
 
+/// The stamp an array command carries in `layout.dim[0].label` (`stamp=<sec>.<nanosec>`).
+fn array_stamp(m: &Float64MultiArray) -> Option<i64> {
+    m.layout
+        .dim
+        .first()
+        .and_then(|d| parse_label_stamp(&d.label))
+}
+
 fn topic_name(s: &str) -> Result<Name, String> {
     Name::parse(s).map_err(|e| format!("bad topic name {s}: {e:?}"))
 }
@@ -431,11 +439,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         // n speeds, optionally followed by one angle per azimuth thruster (file order).
         let ok_len = m.data.len() == n || m.data.len() == n + az_for_array.len();
         let valid = ok_len && m.data.iter().all(|v| v.is_finite());
-        let stamp = m
-            .layout
-            .dim
-            .first()
-            .and_then(|d| parse_label_stamp(&d.label));
+        let stamp = array_stamp(&m);
         let data = m.data;
         let az = az_for_array.clone();
         (
@@ -485,11 +489,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     let n_fins = fins.len();
     subscribe!(Float64MultiArray, "fins/cmd", |m| {
         let valid = m.data.len() == n_fins && m.data.iter().all(|v| v.is_finite());
-        let stamp = m
-            .layout
-            .dim
-            .first()
-            .and_then(|d| parse_label_stamp(&d.label));
+        let stamp = array_stamp(&m);
         let data = m.data;
         (
             valid,

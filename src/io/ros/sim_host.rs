@@ -90,25 +90,24 @@ impl SimHost for ScenarioHost {
             }
             let (sc, eff) = (&self.scenario_commands, &mut self.effective);
             eff.tau_body = sc.tau_body + commands.tau_body;
-            for i in 0..eff.thruster_speed.len() {
-                eff.thruster_speed[i] = if speed_set[i] {
-                    commands.thruster_speed[i]
-                } else {
-                    sc.thruster_speed[i]
-                };
-                eff.thruster_angle_rad[i] = if angle_set[i] {
-                    commands.thruster_angle_rad[i]
-                } else {
-                    sc.thruster_angle_rad[i]
-                };
-            }
-            for (i, a) in eff.fin_angle_rad.iter_mut().enumerate() {
-                *a = if fin_set[i] {
-                    commands.fin_angle_rad[i]
-                } else {
-                    sc.fin_angle_rad[i]
-                };
-            }
+            blend(
+                &mut eff.thruster_speed,
+                &commands.thruster_speed,
+                &sc.thruster_speed,
+                speed_set,
+            );
+            blend(
+                &mut eff.thruster_angle_rad,
+                &commands.thruster_angle_rad,
+                &sc.thruster_angle_rad,
+                angle_set,
+            );
+            blend(
+                &mut eff.fin_angle_rad,
+                &commands.fin_angle_rad,
+                &sc.fin_angle_rad,
+                fin_set,
+            );
             self.sim.step(&self.effective)?;
         }
         Ok(())
@@ -237,6 +236,13 @@ impl SimHost for ScenarioHost {
 
     fn parameters_generation(&self) -> u64 {
         self.generation
+    }
+}
+
+/// Each actuator's ROS command where ROS has commanded it (`ros_set`), else the scenario's.
+fn blend(out: &mut [f64], ros: &[f64], scenario: &[f64], ros_set: &[bool]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if ros_set[i] { ros[i] } else { scenario[i] };
     }
 }
 

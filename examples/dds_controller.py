@@ -7,10 +7,14 @@
     vessel-sim run examples/scenarios/supply_dp.yaml &
     python3 examples/dds_controller.py supply --north-m 0 --east-m 0 --heading-deg 0
 
-The same control laws as the rclpy nodes (otter_autopilot/, supply_dp/), with the `cyclonedds`
+    vessel-sim run examples/scenarios/remus_autopilot.yaml &
+    python3 examples/dds_controller.py remus --depth-m 15 --heading-deg 90
+
+The same control laws as the rclpy nodes (otter_autopilot/, supply_dp/, remus_autopilot/), with the `cyclonedds`
 package as transport and message types from the rosbags type store (tools/dds_types.py):
 for machines without a ROS 2 install. Topics, frames and stamps as the rclpy nodes: odometry
-(and the wind wrench for DP) in; `thrusters/cmd` (stamped array) or `cmd_wrench_stamped` out,
+(and the wind wrench for DP) in; `thrusters/cmd` or `fins/cmd` (stamped arrays) or
+`cmd_wrench_stamped` out,
 one answer per published tick, so it drives lockstep scenarios. Stops when no tick came for
 --idle-exit-s seconds. ROS_DOMAIN_ID selects the domain; discovery stays on loopback.
 """
@@ -75,10 +79,11 @@ def _state(odom):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("vessel", choices=("otter", "supply"))
-    ap.add_argument("--namespace", help="simulator namespace (default /otter or /supply)")
+    ap.add_argument("vessel", choices=("otter", "supply", "remus"))
+    ap.add_argument("--namespace", help="simulator namespace (default /otter, /supply or /remus)")
     ap.add_argument("--heading-deg", type=float, default=None, help="NED heading setpoint")
     ap.add_argument("--speed-mps", type=float, default=1.5, help="Otter: surge speed setpoint")
+    ap.add_argument("--depth-m", type=float, default=10.0, help="REMUS: depth setpoint")
     ap.add_argument("--north-m", type=float, default=0.0, help="DP: position setpoint")
     ap.add_argument("--east-m", type=float, default=0.0)
     ap.add_argument("--no-wind-feed-forward", action="store_true")
@@ -105,6 +110,26 @@ def main(argv=None) -> int:
                 speeds = list(law.update(_key(samples["odom"]) * 1e-9, x.psi_rad, x.r_radps, x.u_mps).shaft_speed_radps)
             label = f"stamp={stamp.sec}.{stamp.nanosec:09d}"
             return Array(layout=Layout(dim=[Dim(label=label, size=2, stride=2)], data_offset=0), data=speeds)
+    elif args.vessel == "remus":
+        from remus_autopilot.control_law import DepthHeadingAutopilot
+
+        law = DepthHeadingAutopilot()
+        law.set_setpoint(args.depth_m, math.radians(args.heading_deg or 0.0))
+        out_writer = peer.writer(f"{ns}/fins/cmd", "std_msgs/msg/Float64MultiArray")
+        Array, Layout, Dim = T("std_msgs/msg/Float64MultiArray"), T("std_msgs/msg/MultiArrayLayout"), T("std_msgs/msg/MultiArrayDimension")
+
+        def command(stamp, samples):
+            fins = [0.0, 0.0]
+            if samples is not None:
+                o = samples["odom"]
+                p, q = o.pose.pose.position, o.pose.pose.orientation
+                v, w = o.twist.twist.linear, o.twist.twist.angular
+                conv = marine_frames.state6_from_ned_frd if o.header.frame_id.endswith("_ned") else marine_frames.state6_from_enu_flu
+                x = conv((p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (v.x, v.y, v.z), (w.x, w.y, w.z))
+                out = law.update(_key(o) * 1e-9, x.down_m, x.theta_rad, x.q_radps, x.horizontal.psi_rad, x.horizontal.r_radps)
+                fins = [out.rudder_rad, out.stern_planes_rad]
+            label = f"stamp={stamp.sec}.{stamp.nanosec:09d}"
+            return Array(layout=Layout(dim=[Dim(label=label, size=2, stride=2)], data_offset=0), data=fins)
     else:
         from supply_dp.control_law import DpController, DpTuning
 

@@ -68,3 +68,58 @@ def frd_to_flu(force_xyz, torque_xyz):
     fx, fy, fz = force_xyz
     tx, ty, tz = torque_xyz
     return (fx, -fy, -fz), (tx, -ty, -tz)
+
+
+@dataclass(frozen=True)
+class State6:
+    """What an underwater-vehicle controller needs, in NED/FRD: depth and the zyx angles from
+    the attitude, and the body rates (plus the horizontal state)."""
+
+    horizontal: HorizontalState
+    down_m: float
+    phi_rad: float
+    theta_rad: float
+    w_mps: float
+    p_radps: float
+    q_radps: float
+
+
+def _rotation(x, y, z, w):
+    """The rotation matrix of a unit quaternion (body -> world)."""
+    return (
+        (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+        (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+        (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
+    )
+
+
+def state6_from_enu_flu(position_xyz, orientation_xyzw, linear_xyz, angular_xyz) -> State6:
+    """Odometry in ENU/FLU to NED/FRD, all six degrees of freedom: R_ned_frd = A R_enu_flu B
+    with A = [[0,1,0],[1,0,0],[0,0,-1]] (ENU -> NED) and B = diag(1,-1,-1) (FRD -> FLU)."""
+    r = _rotation(*orientation_xyzw)
+    a = ((0, 1, 0), (1, 0, 0), (0, 0, -1))
+    b = (1, -1, -1)
+    ned = [[sum(a[i][k] * r[k][j] for k in range(3)) * b[j] for j in range(3)] for i in range(3)]
+    return State6(
+        horizontal=state_from_enu_flu(position_xyz, orientation_xyzw, linear_xyz, angular_xyz),
+        down_m=-position_xyz[2],
+        phi_rad=math.atan2(ned[2][1], ned[2][2]),
+        theta_rad=-math.asin(max(-1.0, min(1.0, ned[2][0]))),
+        w_mps=-linear_xyz[2],
+        p_radps=angular_xyz[0],
+        q_radps=-angular_xyz[1],
+    )
+
+
+def state6_from_ned_frd(position_xyz, orientation_xyzw, linear_xyz, angular_xyz) -> State6:
+    """Odometry already in NED/FRD, all six degrees of freedom."""
+    r = _rotation(*orientation_xyzw)
+    return State6(
+        horizontal=state_from_ned_frd(position_xyz, orientation_xyzw, linear_xyz, angular_xyz),
+        down_m=position_xyz[2],
+        phi_rad=math.atan2(r[2][1], r[2][2]),
+        theta_rad=-math.asin(max(-1.0, min(1.0, r[2][0]))),
+        w_mps=linear_xyz[2],
+        p_radps=angular_xyz[0],
+        q_radps=angular_xyz[1],
+    )

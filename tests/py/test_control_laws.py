@@ -218,3 +218,42 @@ def test_dp_settles_on_setpoint_and_feed_forward_rejects_wind(supply_ref):
     law = DpController()
     static = math.hypot(3.0e4 / law.gains[0].kp, 6.0e4 / law.gains[1].kp)
     assert 0.7 * static < np.max(without[gust, 1]) < 1.5 * static
+
+
+def test_remus_heading_gains_place_the_poles_and_fins_saturate():
+    from remus_autopilot.control_law import DepthHeadingAutopilot, RemusModel, RemusTuning
+
+    m, tu = RemusModel(), RemusTuning()
+    law = DepthHeadingAutopilot(m, tu)
+    k, t, w = m.nomoto_gain_per_s, m.nomoto_time_constant_s, tu.heading_bandwidth_radps
+    # T r_dot + r = K delta, delta = Kp e + Ki int e - Kd r: T s^3 + (1 + K Kd) s^2 + K Kp s + K Ki.
+    roots = np.sort(np.roots([t, 1.0 + k * law.kd, k * law.kp, k * law.ki]).real)
+    assert roots == pytest.approx([-w, -w, -w / 10], rel=1e-4)
+    assert law.kd > 0
+    # Far off in heading and depth: both fins at their limit, in the signs of the vessel file
+    # (turn to starboard: positive rudder; go deeper: bow down, positive stern planes).
+    law.set_setpoint(depth_m=30.0, heading_rad=math.radians(90.0))
+    out = law.update(0.0, down_m=10.0, theta_rad=0.0, q_radps=0.0, psi_rad=0.0, r_radps=0.0)
+    assert out.rudder_rad == pytest.approx(m.fin_limit_rad)
+    assert out.stern_planes_rad == pytest.approx(min(m.fin_limit_rad, tu.pitch_gain * tu.max_pitch_rad))
+    assert out.pitch_setpoint_rad == pytest.approx(-tu.max_pitch_rad)
+    law.set_setpoint(depth_m=10.0, heading_rad=math.radians(-90.0))
+    out = law.update(0.1, down_m=10.0, theta_rad=0.0, q_radps=0.0, psi_rad=0.0, r_radps=0.0)
+    assert out.rudder_rad == pytest.approx(-m.fin_limit_rad) and out.stern_planes_rad == pytest.approx(0.0)
+
+
+def test_six_dof_frames_agree_between_enu_flu_and_ned_frd():
+    # A pose with roll, pitch and yaw in NED/FRD, written in ENU/FLU, comes back the same.
+    phi, theta, psi = 0.1, -0.2, 0.7
+    cr, sr, cp, sp, cy, sy = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    r_ned = np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                      [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                      [-sp, cp * sr, cp * cr]])
+    a, b = np.array([[0, 1, 0], [1, 0, 0], [0, 0, -1]]), np.diag([1, -1, -1])
+    r_enu = a.T @ r_ned @ b  # inverse of R_ned = A R_enu B (A, B their own inverses)
+    w = math.sqrt(max(0.0, 1 + np.trace(r_enu))) / 2
+    q = ((r_enu[2, 1] - r_enu[1, 2]) / (4 * w), (r_enu[0, 2] - r_enu[2, 0]) / (4 * w), (r_enu[1, 0] - r_enu[0, 1]) / (4 * w), w)
+    x = marine_frames.state6_from_enu_flu((1.0, 2.0, -3.0), q, (1.5, 0.2, -0.1), (0.01, 0.02, 0.03))
+    assert (x.phi_rad, x.theta_rad, x.horizontal.psi_rad) == pytest.approx((phi, theta, psi), abs=1e-12)
+    assert (x.down_m, x.w_mps, x.p_radps, x.q_radps) == pytest.approx((3.0, 0.1, 0.01, -0.02))
+    assert (x.horizontal.north_m, x.horizontal.east_m, x.horizontal.v_mps, x.horizontal.r_radps) == pytest.approx((2.0, 1.0, -0.2, -0.03))

@@ -140,3 +140,21 @@ fn embedded_default_scenario_and_catalogue() {
     }
     assert!(n >= 4);
 }
+
+#[test]
+fn realtime_priority_is_a_sched_fifo_priority() {
+    let ok = Scenario::from_yaml_str(
+        "simulation: {realtime_priority: 50}\nvessel: otter\n",
+        "s.yaml",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(ok.simulation.realtime_priority, Some(50));
+    for bad in ["0", "120"] {
+        let text = format!("vessel: otter\nsimulation:\n  realtime_priority: {bad}\n");
+        let e = Scenario::from_yaml_str(&text, "s.yaml", Path::new(".")).unwrap_err();
+        assert_eq!(e.key_path, "simulation.realtime_priority", "{e}");
+        assert_eq!(e.line, Some(3), "{e}");
+        assert!(e.message.contains("1-99"), "{e}");
+    }
+}

@@ -11,6 +11,7 @@
 //!   seed: 1                      # one seed for every random source
 //!   duration_s: 120              # optional
 //!   lockstep_timeout_s: 1.0
+//!   realtime_priority: 50        # optional: SCHED_FIFO for the tick thread (root/CAP_SYS_NICE)
 //! ros: {...}                     # config::ros::RosConfig
 //! vessel: otter                  # a catalogue name, a path (from this file's folder), or a mapping
 //! initial:
@@ -109,6 +110,10 @@ pub struct SimulationConfig {
     pub duration_s: Option<f64>,
     #[serde(default = "one_f")]
     pub lockstep_timeout_s: f64,
+    /// SCHED_FIFO priority (1-99) of the node's tick thread; needs root or CAP_SYS_NICE (a
+    /// refusal is logged and shown in /diagnostics, and the node runs on at normal priority).
+    #[serde(default)]
+    pub realtime_priority: Option<u8>,
 }
 
 impl Default for SimulationConfig {
@@ -122,6 +127,7 @@ impl Default for SimulationConfig {
             seed: 1,
             duration_s: None,
             lockstep_timeout_s: 1.0,
+            realtime_priority: None,
         }
     }
 }
@@ -350,6 +356,14 @@ impl Scenario {
         pos("simulation.rate_hz", sim.rate_hz)?;
         pos("simulation.real_time_factor", sim.real_time_factor)?;
         pos("simulation.lockstep_timeout_s", sim.lockstep_timeout_s)?;
+        if let Some(p) = sim.realtime_priority {
+            if !(1..=99).contains(&p) {
+                return Err(err(
+                    "simulation.realtime_priority",
+                    format!("expected a SCHED_FIFO priority 1-99, got {p}"),
+                ));
+            }
+        }
         if sim.substeps == 0 {
             return Err(err(
                 "simulation.substeps",

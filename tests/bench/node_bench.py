@@ -53,8 +53,11 @@ def pct(xs, p):
     return xs[min(len(xs) - 1, round(p / 100 * (len(xs) - 1)))]
 
 
-def realtime_run(duration_s):
-    node = start_node(scenario_yaml(mode="realtime", rate_hz=100, publish_rate_hz=100, environment=FULL_ENV))
+def realtime_run(duration_s, priority=None):
+    text = scenario_yaml(mode="realtime", rate_hz=100, publish_rate_hz=100, environment=FULL_ENV)
+    if priority:
+        text = text.replace("simulation:\n", f"simulation:\n  realtime_priority: {priority}\n", 1)
+    node = start_node(text)
     pid = node.proc.pid
     p = node.peer
     thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
@@ -126,5 +129,6 @@ def afap_run(sim_s):
 
 if __name__ == "__main__":
     duration = float(sys.argv[1]) if len(sys.argv) > 1 else 300.0
-    out = {"realtime_100hz": realtime_run(duration), "as_fast_as_possible": afap_run(600.0)}
+    priority = int(sys.argv[2]) if len(sys.argv) > 2 else None  # simulation.realtime_priority
+    out = {"realtime_100hz": realtime_run(duration, priority), "as_fast_as_possible": afap_run(600.0)}
     print(json.dumps(out, indent=2))

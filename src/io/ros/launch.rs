@@ -43,6 +43,7 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         mode,
         rate_hz: sim.rate_hz,
         duration_s: sim.duration_s,
+        realtime_priority: sim.realtime_priority,
     };
     let plan = Plan::new(&settings)
         .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;

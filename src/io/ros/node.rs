@@ -70,6 +70,8 @@ pub struct NodeSettings {
     pub mode: Mode,
     pub rate_hz: f64,
     pub duration_s: Option<f64>,
+    /// SCHED_FIFO priority of the tick thread, if asked for.
+    pub realtime_priority: Option<u8>,
 }
 
 /// The resolved network and naming decisions, printed by `check`.
@@ -231,6 +233,20 @@ fn array_stamp(m: &Float64MultiArray) -> Option<i64> {
         .dim
         .first()
         .and_then(|d| parse_label_stamp(&d.label))
+}
+
+/// Put the calling thread under SCHED_FIFO at `priority` (Linux: pid 0 is this thread).
+fn set_fifo_priority(priority: u8) -> Result<(), String> {
+    let param = libc::sched_param {
+        sched_priority: i32::from(priority),
+    };
+    // SAFETY: a plain syscall on the calling thread with a valid, initialised sched_param.
+    let r = unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error().to_string())
+    }
 }
 
 fn topic_name(s: &str) -> Result<Name, String> {
@@ -662,6 +678,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         use_sim_time: false,
         param_generation: 0,
         now_ns: 0,
+        realtime: String::new(),
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())
@@ -1200,6 +1217,8 @@ struct Loop {
     param_generation: u64,
     /// Stamp of the latest tick, ns.
     now_ns: i64,
+    /// What became of `realtime_priority` (for /diagnostics).
+    realtime: String,
 }
 
 /// Loop counters, reported on /diagnostics and in the exit summary.
@@ -1298,6 +1317,19 @@ impl Loop {
     }
 
     fn run(&mut self) -> Result<(), String> {
+        self.realtime = match self.settings.realtime_priority {
+            None => "off".to_string(),
+            Some(p) => match set_fifo_priority(p) {
+                Ok(()) => {
+                    info!("tick thread at SCHED_FIFO priority {p}");
+                    format!("SCHED_FIFO {p}")
+                }
+                Err(e) => {
+                    warn!("real-time priority {p} refused ({e}); running at normal priority (needs root or CAP_SYS_NICE)");
+                    format!("refused: {e}")
+                }
+            },
+        };
         let step_s = self.host.step_s();
         let step_ns = (step_s * 1e9).round() as i64;
         let configured = self.settings.mode;
@@ -1724,6 +1756,7 @@ impl Loop {
                     f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
                 ),
             ),
+            ("realtime_priority", self.realtime.clone()),
         ];
         // Stamped with the last published tick, so that the stamp is a /clock value.
         let published = tick - tick % self.plan.publish_every;

@@ -198,6 +198,18 @@ fn bad_fins() {
         "lift_direction: [0.0, 0.2, 1.0]",
         "normal to span_axis",
     );
+    // Lift along the flow.
+    let text = remus_text().replacen(
+        "lift_direction: [0.0, -1.0, 0.0]",
+        "lift_direction: [1.0, 0.0, 0.0]",
+        1,
+    );
+    expect_err(
+        &text,
+        "fins[0].lift_direction",
+        "lift_direction: [1.0, 0.0, 0.0]",
+        "normal to body x",
+    );
     let text = remus_text().replacen("max_angle_deg: 15", "max_angle_deg: 120", 1);
     expect_err(
         &text,

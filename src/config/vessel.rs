@@ -37,8 +37,8 @@
 //! fins:                            # control surfaces (rudders, stern planes)
 //!   - name: rudder
 //!     position_m: [-0.8, 0.0, 0.0]   # centre of pressure, BODY
-//!     span_axis: [0, 0, 1]           # the axis it turns about
-//!     lift_direction: [0, -1, 0]     # lift for a positive deflection, normal to the span
+//!     span_axis: [0, 0, 1]           # the axis it turns about, normal to body x
+//!     lift_direction: [0, -1, 0]     # lift for a positive deflection, normal to x and the span
 //!     area_m2: 0.0133
 //!     lift_slope_per_rad: 0.5        # C_L_delta
 //!     max_angle_deg: 15
@@ -794,6 +794,15 @@ impl VesselConfig {
             };
             let span = unit("span_axis", f.span_axis)?;
             let lift = unit("lift_direction", f.lift_direction)?;
+            // The model (PVS's) takes the flow along body x: the span and the lift are across it.
+            for (key, v) in [("span_axis", &span), ("lift_direction", &lift)] {
+                if v.x.abs() > 1e-6 {
+                    return Err(err(
+                        &format!("{p}.{key}"),
+                        format!("expected a direction normal to body x (across the flow), got x = {:.4}", v.x),
+                    ));
+                }
+            }
             if span.dot(&lift).abs() > 1e-6 {
                 return Err(err(
                     &format!("{p}.lift_direction"),

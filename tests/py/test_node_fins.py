@@ -24,9 +24,10 @@ def test_rudder_lift_turns_the_remus_and_bad_fin_commands_are_dropped(sim):
     thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
     odom = p.reader(f"{NS}/odom", rt.Odometry, qos=COLLECT_QOS)
     diag = p.reader("/diagnostics", rt.DiagnosticArray, qos=COLLECT_QOS)
+    tf = p.reader("/tf", rt.TFMessage, qos=COLLECT_QOS)
     rudder = p.writer(f"{NS}/fins/rudder/cmd", rt.Float64)
     both = p.writer(f"{NS}/fins/cmd", rt.Float64MultiArray)
-    for e in (thrust, odom, diag, rudder, both):
+    for e in (thrust, odom, diag, tf, rudder, both):
         Peer.wait_matched(e)
     fin = {f["name"]: f for f in vessel_files.load("remus100")["fins"]}["rudder"]
     rho = vessel_files.load("remus100")["water_density_kg_m3"]
@@ -59,6 +60,16 @@ def test_rudder_lift_turns_the_remus_and_bad_fin_commands_are_dropped(sim):
     assert pairs >= 10, pairs
     o = Peer.latest(odom).twist.twist
     assert o.angular.z < -0.02, f"a positive rudder turns to starboard: negative yaw rate in FLU ({o.angular.z})"
+    # /tf: each fin's frame at its position (FLU), turned by its deflection about x × lift:
+    # for the rudder x × (0, -1, 0) = -z in FRD, +z in FLU; the leading edge swings to port.
+    frames = {t.child_frame_id: t for t in Peer.latest(tf).transforms}
+    r, sp = frames["remus/fin_rudder"], frames["remus/fin_stern_planes"]
+    assert r.header.frame_id == "remus/base_link"
+    assert (r.transform.translation.x, r.transform.translation.y, r.transform.translation.z) == (x_r, 0.0, 0.0)
+    q = r.transform.rotation
+    assert (q.x, q.y) == (0.0, 0.0) and abs(q.z - math.sin(delta / 2)) < 1e-6 and abs(q.w - math.cos(delta / 2)) < 1e-6
+    q = sp.transform.rotation
+    assert (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 1.0), "the stern planes are at 0"
 
     both.write(rt.Float64MultiArray(data=[0.1, 0.0, 0.0]))  # three values for two fins
     both.write(rt.Float64MultiArray(data=[math.nan, 0.0]))

@@ -27,6 +27,11 @@ pub struct FinInfo {
     pub name: String,
     /// Deflection limit, rad.
     pub max_angle_rad: f64,
+    /// Centre of pressure in BODY (FRD), m.
+    pub position_frd_m: Vector3,
+    /// The axis (FRD, unit) a positive deflection turns the fin about: x × lift_direction,
+    /// so that the leading edge swings toward the lift.
+    pub turn_axis_frd: Vector3,
 }
 
 pub trait SimHost: Send {

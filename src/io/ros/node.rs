@@ -27,7 +27,7 @@ use super::args::RosArgs;
 use super::commands::{parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
-use super::host::{SimHost, ThrusterInfo};
+use super::host::{FinInfo, SimHost, ThrusterInfo};
 use super::messages::*;
 use super::topics::{ros_default, tf_static, Names};
 use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
@@ -656,6 +656,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         frames,
         frame_ids: plan.frames.clone(),
         thrusters,
+        fins,
         failures: failures.clone(),
         max_publish_us: max_publish_us.clone(),
     };
@@ -950,6 +951,7 @@ struct Outbox {
     frames: Frames,
     frame_ids: FrameIds,
     thrusters: Vec<ThrusterInfo>,
+    fins: Vec<FinInfo>,
     failures: Arc<AtomicU64>,
     /// Longest publication of one tick, us (as f64 bits).
     max_publish_us: Arc<AtomicU64>,
@@ -1189,6 +1191,30 @@ impl Outbox {
                             y: 0.0,
                             z: (a / 2.0).sin(),
                             w: (a / 2.0).cos(),
+                        },
+                    },
+                });
+            }
+            // Fins turn about their axis by the deflection; the axis is a body vector, so
+            // in FLU it is written in FLU (the same rotation, seen from the other body frame).
+            for (fin, &a) in self.fins.iter().zip(&s.fin_angles_rad) {
+                let axis = fr.body_vec(&fin.turn_axis_frd);
+                let (sin, cos) = (a / 2.0).sin_cos();
+                transforms.push(TransformStamped {
+                    header: body_h.clone(),
+                    child_frame_id: format!(
+                        "{}fin_{}{}",
+                        f.prefix,
+                        fin.name,
+                        if enu { "" } else { "_frd" }
+                    ),
+                    transform: Transform {
+                        translation: fr.body_vec(&fin.position_frd_m),
+                        rotation: Quaternion {
+                            x: axis.x * sin,
+                            y: axis.y * sin,
+                            z: axis.z * sin,
+                            w: cos,
                         },
                     },
                 });

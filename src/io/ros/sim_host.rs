@@ -189,6 +189,8 @@ impl SimHost for ScenarioHost {
             .map(|f| FinInfo {
                 name: f.name.clone(),
                 max_angle_rad: f.max_angle_rad,
+                position_frd_m: f.position_m,
+                turn_axis_frd: Vector3::x().cross(&f.lift_direction).normalize(),
             })
             .collect()
     }

@@ -546,74 +546,42 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             .map_err(|e| format!("service {}: {e:?}", $name))?
         };
     }
-    {
-        let s = server!(TriggerRequest, TriggerResponse, "~/reset", trigger_type());
-        let (tx, sh) = (ctl_tx.clone(), shared.clone());
-        runtime.spawn(async move {
-            loop {
-                let Ok((id, _req)) = s.async_receive_request().await else {
-                    continue;
-                };
-                let (otx, orx) = tokio::sync::oneshot::channel();
-                let _ = tx.send(Control::Reset(otx));
-                sh.notify_control();
-                let r = orx
-                    .await
-                    .unwrap_or_else(|_| Err("simulation stopped".into()));
-                let resp = TriggerResponse {
-                    success: r.is_ok(),
-                    message: r
-                        .err()
-                        .unwrap_or_else(|| "reset to the initial state".into()),
-                };
-                let _ = s.async_send_response(id, resp).await;
-            }
-        });
-        let s = server!(SetBoolRequest, SetBoolResponse, "~/pause", set_bool_type());
-        let (tx, sh) = (ctl_tx.clone(), shared.clone());
-        runtime.spawn(async move {
-            loop {
-                let Ok((id, req)) = s.async_receive_request().await else {
-                    continue;
-                };
-                let (otx, orx) = tokio::sync::oneshot::channel();
-                let _ = tx.send(Control::Pause(req.data, otx));
-                sh.notify_control();
-                let message = orx.await.unwrap_or_else(|_| "simulation stopped".into());
-                let _ = s
-                    .async_send_response(
-                        id,
-                        SetBoolResponse {
-                            success: true,
-                            message,
-                        },
-                    )
-                    .await;
-            }
-        });
-        let s = server!(TriggerRequest, TriggerResponse, "~/step", trigger_type());
-        let (tx, sh) = (ctl_tx.clone(), shared.clone());
-        runtime.spawn(async move {
-            loop {
-                let Ok((id, _req)) = s.async_receive_request().await else {
-                    continue;
-                };
-                let (otx, orx) = tokio::sync::oneshot::channel();
-                let _ = tx.send(Control::Step(otx));
-                sh.notify_control();
-                let r = orx
-                    .await
-                    .unwrap_or_else(|_| Err("simulation stopped".into()));
-                let (success, message) = match r {
-                    Ok(m) => (true, m),
-                    Err(m) => (false, m),
-                };
-                let _ = s
-                    .async_send_response(id, TriggerResponse { success, message })
-                    .await;
-            }
-        });
-    }
+    let ask = |tx: &mpsc::Sender<Control>| (tx.clone(), shared.clone());
+    serve_by_loop(
+        &runtime,
+        server!(TriggerRequest, TriggerResponse, "~/reset", trigger_type()),
+        ask(&ctl_tx),
+        |_, reply| (Control::Reset(reply), Err("simulation stopped".into())),
+        |r| TriggerResponse {
+            success: r.is_ok(),
+            message: r
+                .err()
+                .unwrap_or_else(|| "reset to the initial state".into()),
+        },
+    );
+    serve_by_loop(
+        &runtime,
+        server!(SetBoolRequest, SetBoolResponse, "~/pause", set_bool_type()),
+        ask(&ctl_tx),
+        |req, reply| (Control::Pause(req.data, reply), "simulation stopped".into()),
+        |message| SetBoolResponse {
+            success: true,
+            message,
+        },
+    );
+    serve_by_loop(
+        &runtime,
+        server!(TriggerRequest, TriggerResponse, "~/step", trigger_type()),
+        ask(&ctl_tx),
+        |_, reply| (Control::Step(reply), Err("simulation stopped".into())),
+        |r| {
+            let (success, message) = match r {
+                Ok(m) => (true, m),
+                Err(m) => (false, m),
+            };
+            TriggerResponse { success, message }
+        },
+    );
     // Parameter changes are announced by the loop, which sees every one (a set, a reset, a
     // timeline event), through the outbox.
     let parameter_events = spawn_parameter_services(
@@ -842,74 +810,89 @@ fn spawn_parameter_services(
         }
         },
     );
-    let (ctl_atomic, shared_atomic) = (ctl.clone(), shared.clone());
-    let s = srv!(
-        rcl::SetParametersRequest,
-        rcl::SetParametersResponse,
-        "set_parameters",
-        "SetParameters"
+    let list_of = |req: rcl::SetParametersRequest| -> Vec<(String, ParameterValue)> {
+        req.parameter
+            .into_iter()
+            .map(|p| (p.name, ParameterValue::from(p.value)))
+            .collect()
+    };
+    serve_by_loop(
+        runtime,
+        srv!(
+            rcl::SetParametersRequest,
+            rcl::SetParametersResponse,
+            "set_parameters",
+            "SetParameters"
+        ),
+        (ctl.clone(), shared.clone()),
+        move |req, reply| {
+            let list = list_of(req);
+            let stopped = vec![Err("simulation stopped".into()); list.len()];
+            (Control::SetParams(list, reply), stopped)
+        },
+        |results: Vec<Result<(), String>>| rcl::SetParametersResponse {
+            results: results.into_iter().map(set_result).collect(),
+        },
     );
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else {
-                continue;
-            };
-            let list: Vec<(String, ParameterValue)> = req
-                .parameter
-                .iter()
-                .cloned()
-                .map(|p| (p.name, ParameterValue::from(p.value)))
-                .collect();
-            let (otx, orx) = tokio::sync::oneshot::channel();
-            let _ = ctl.send(Control::SetParams(list.clone(), otx));
-            shared.notify_control();
-            let results = orx
-                .await
-                .unwrap_or_else(|_| vec![Err("simulation stopped".into()); list.len()]);
-            let results = results
-                .into_iter()
-                .map(|r| raw::SetParametersResult {
-                    successful: r.is_ok(),
-                    reason: r.err().unwrap_or_default(),
-                })
-                .collect();
-            let _ = s
-                .async_send_response(id, rcl::SetParametersResponse { results })
-                .await;
-        }
-    });
-    let s = srv!(
-        rcl::SetParametersRequest,
-        rcl::SetParametersAtomicallyResponse,
-        "set_parameters_atomically",
-        "SetParametersAtomically"
+    serve_by_loop(
+        runtime,
+        srv!(
+            rcl::SetParametersRequest,
+            rcl::SetParametersAtomicallyResponse,
+            "set_parameters_atomically",
+            "SetParametersAtomically"
+        ),
+        (ctl, shared),
+        move |req, reply| {
+            let list = list_of(req);
+            (
+                Control::SetParamsAtomically(list, reply),
+                Err("simulation stopped".into()),
+            )
+        },
+        |r| rcl::SetParametersAtomicallyResponse {
+            result: set_result(r),
+        },
     );
-    runtime.spawn(async move {
-        loop {
-            let Ok((id, req)) = s.async_receive_request().await else {
-                continue;
-            };
-            let list = req
-                .parameter
-                .into_iter()
-                .map(|p| (p.name, ParameterValue::from(p.value)))
-                .collect();
-            let (otx, orx) = tokio::sync::oneshot::channel();
-            let _ = ctl_atomic.send(Control::SetParamsAtomically(list, otx));
-            shared_atomic.notify_control();
-            let r = orx
-                .await
-                .unwrap_or_else(|_| Err("simulation stopped".into()));
-            let result = raw::SetParametersResult {
-                successful: r.is_ok(),
-                reason: r.err().unwrap_or_default(),
-            };
-            let _ = s
-                .async_send_response(id, rcl::SetParametersAtomicallyResponse { result })
-                .await;
-        }
-    });
     Ok(events)
+}
+
+/// A set's outcome as rcl_interfaces reports it.
+fn set_result(r: Result<(), String>) -> raw::SetParametersResult {
+    raw::SetParametersResult {
+        successful: r.is_ok(),
+        reason: r.err().unwrap_or_default(),
+    }
+}
+
+/// Serve `server` until the runtime stops through the loop: each request becomes a
+/// `Control` (built by `ask` around the reply channel, with the reply to give if the loop is
+/// gone), the loop is woken, and its reply becomes the response (`answer`).
+fn serve_by_loop<Req, Resp, R>(
+    runtime: &tokio::runtime::Runtime,
+    server: ros2_client::Server<Req, Resp>,
+    (ctl, shared): (mpsc::Sender<Control>, Shared),
+    ask: impl Fn(Req, tokio::sync::oneshot::Sender<R>) -> (Control, R) + Send + 'static,
+    answer: impl Fn(R) -> Resp + Send + 'static,
+) where
+    Req: ros2_client::message::Message + Clone + Send + Sync + 'static,
+    Resp: ros2_client::message::Message + Send + Sync + 'static,
+    R: Send + 'static,
+{
+    runtime.spawn(async move {
+        loop {
+            let Ok((id, req)) = server.async_receive_request().await else {
+                continue;
+            };
+            let (reply, wait) = tokio::sync::oneshot::channel();
+            let (control, stopped) = ask(req, reply);
+            let _ = ctl.send(control);
+            shared.notify_control();
+            let reply = wait.await.unwrap_or(stopped);
+            let response = answer(reply);
+            let _ = server.async_send_response(id, response).await;
+        }
+    });
 }
 
 /// Serve `server` until the runtime stops, answering each request from the parameter

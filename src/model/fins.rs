@@ -9,7 +9,6 @@
 //! Not modelled (nor in PVS): stall, the flow the body's rotation adds at the fin
 //! (omega x r), the hull's wake and the propeller's slipstream over the fin.
 
-use super::thrusters::first_order_decay;
 use super::{Vector3, Vector6};
 
 /// One fin, as its vessel file describes it.
@@ -39,12 +38,6 @@ impl Fin {
         } else {
             angle_rad
         }
-    }
-
-    /// exp(-dt/T): the fraction of the deflection error left after `dt_s` seconds.
-    #[inline]
-    pub fn decay(&self, dt_s: f64) -> f64 {
-        first_order_decay(self.time_constant_s, dt_s)
     }
 
     /// The generalized force [F; r x F] at CO of a deflection `angle_rad` in the relative

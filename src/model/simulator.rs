@@ -26,7 +26,7 @@ use super::kinematics::{
     euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_and_t_zyx,
     rotation_from_quaternion, rotation_zyx,
 };
-use super::thrusters::Thruster;
+use super::thrusters::{first_order_decay, Thruster};
 use super::vessel::{current_in_body, AttitudeRepresentation, Restoring, Vessel};
 use super::{Matrix3, Vector3, Vector6};
 
@@ -150,26 +150,44 @@ impl std::error::Error for SimError {}
 /// The integrated vector: [N, E, D, attitude (phi, theta, psi, 0 | w, x, y, z), nu (6)].
 type X = SVector<f64, 13>;
 
+/// A first-order lag over one step with its command held: exact at each RK4 stage.
+#[derive(Clone, Copy, Debug, Default)]
+struct LagStep {
+    /// The value at the step's start.
+    start: f64,
+    /// The (saturated) command it moves toward.
+    target: f64,
+    /// exp(-t/T) at 0, h/2 and h (all 0 for T = 0: the value jumps to its command).
+    decay: [f64; 3],
+}
+
+impl LagStep {
+    fn new(time_constant_s: f64, h: f64) -> Self {
+        let d = |t| first_order_decay(time_constant_s, t);
+        Self {
+            decay: [d(0.0), d(0.5 * h), d(h)],
+            ..Self::default()
+        }
+    }
+
+    #[inline]
+    fn at(&self, stage: Stage) -> f64 {
+        let k = match stage {
+            Stage::Start => 0,
+            Stage::Mid => 1,
+            Stage::End => 2,
+        };
+        self.target + (self.start - self.target) * self.decay[k]
+    }
+}
+
 /// Per-thruster values held over one step (allocated once, reused).
 #[derive(Clone, Copy, Debug, Default)]
 struct ThrusterStep {
-    speed0: f64,
-    command: f64,
+    /// The shaft speed's lag.
+    speed: LagStep,
     angle0: f64,
     angle_command: f64,
-    /// exp(-t/T) at 0, h/2 and h (all 0 for T = 0: the speed jumps to its command).
-    decay_start: f64,
-    decay_mid: f64,
-    decay_end: f64,
-}
-
-/// Per-fin values held over one step (allocated once, reused).
-#[derive(Clone, Copy, Debug, Default)]
-struct FinStep {
-    angle0: f64,
-    command: f64,
-    /// exp(-t/T) at 0, h/2 and h.
-    decay: [f64; 3],
 }
 
 /// A vessel, its thrusters, fins and environment, the state, and one fixed step.
@@ -178,7 +196,8 @@ pub struct Simulator {
     thrusters: Vec<Thruster>,
     thruster_steps: Vec<ThrusterStep>,
     fins: Vec<Fin>,
-    fin_steps: Vec<FinStep>,
+    /// Per-fin deflection lags (allocated once, reused).
+    fin_steps: Vec<LagStep>,
     environment: Environment,
     state: State,
     initial: State,
@@ -210,12 +229,13 @@ impl Simulator {
             .resize(thrusters.len(), ThrusterState::default());
         initial.attitude_wxyz =
             quaternion_from_euler(initial.eta[3], initial.eta[4], initial.eta[5]);
-        let mut thruster_steps = vec![ThrusterStep::default(); thrusters.len()];
-        for (ts, th) in thruster_steps.iter_mut().zip(&thrusters) {
-            ts.decay_start = th.speed_decay(0.0);
-            ts.decay_mid = th.speed_decay(0.5 * step_s);
-            ts.decay_end = th.speed_decay(step_s);
-        }
+        let thruster_steps = thrusters
+            .iter()
+            .map(|th| ThrusterStep {
+                speed: LagStep::new(th.time_constant_s, step_s),
+                ..ThrusterStep::default()
+            })
+            .collect();
         for (st, th) in initial.thrusters.iter_mut().zip(&thrusters) {
             st.speed = st.speed.clamp(th.speed_min, th.speed_max);
             st.thrust_n = th.thrust_n(st.speed);
@@ -243,10 +263,7 @@ impl Simulator {
         let h = self.step_s;
         self.fin_steps = fins
             .iter()
-            .map(|f| FinStep {
-                decay: [f.decay(0.0), f.decay(0.5 * h), f.decay(h)],
-                ..FinStep::default()
-            })
+            .map(|f| LagStep::new(f.time_constant_s, h))
             .collect();
         for st in [&mut self.initial, &mut self.state] {
             st.fin_angles_rad.resize(fins.len(), 0.0);
@@ -371,9 +388,10 @@ impl Simulator {
             .enumerate()
         {
             let st = &self.state.thrusters[i];
-            ts.speed0 = st.speed;
+            ts.speed.start = st.speed;
             ts.angle0 = st.angle_rad;
-            ts.command = th.speed_command(commands.thruster_speed.get(i).copied().unwrap_or(0.0));
+            ts.speed.target =
+                th.speed_command(commands.thruster_speed.get(i).copied().unwrap_or(0.0));
             ts.angle_command = commands
                 .thruster_angle_rad
                 .get(i)
@@ -382,9 +400,9 @@ impl Simulator {
         }
 
         for (i, (fs, fin)) in self.fin_steps.iter_mut().zip(&self.fins).enumerate() {
-            fs.angle0 = self.state.fin_angles_rad[i];
+            fs.start = self.state.fin_angles_rad[i];
             let c = commands.fin_angle_rad.get(i).copied().unwrap_or(0.0);
-            fs.command = fin.angle_command(c, fs.angle0);
+            fs.target = fin.angle_command(c, fs.start);
         }
 
         // A vessel with zero-speed current coefficients (39)-(41) takes the current as the
@@ -525,12 +543,12 @@ impl Simulator {
             .zip(&self.thrusters)
             .zip(st.thrusters.iter_mut())
         {
-            s.speed = ts.command + (ts.speed0 - ts.command) * ts.decay_end;
+            s.speed = ts.speed.at(Stage::End);
             s.angle_rad = th.angle_after(ts.angle0, ts.angle_command, h);
             s.thrust_n = th.thrust_n(s.speed);
         }
         for (fs, a) in self.fin_steps.iter().zip(st.fin_angles_rad.iter_mut()) {
-            *a = fs.command + (fs.angle0 - fs.command) * fs.decay[2];
+            *a = fs.at(Stage::End);
         }
         let mut loads = loads;
         loads.environment = loads.wind + loads.waves + loads.drift + loads.current;
@@ -595,12 +613,7 @@ fn eta_of(x: &X, quaternion: bool, needs_angles: bool, rot: &Matrix3) -> Vector6
 fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h: f64) -> Vector6 {
     let mut tau = Vector6::zeros();
     for (th, ts) in thrusters.iter().zip(steps) {
-        let decay = match stage {
-            Stage::Start => ts.decay_start,
-            Stage::Mid => ts.decay_mid,
-            Stage::End => ts.decay_end,
-        };
-        let speed = ts.command + (ts.speed0 - ts.command) * decay;
+        let speed = ts.speed.at(stage);
         let angle = th.angle_after(ts.angle0, ts.angle_command, stage.offset_s(h));
         tau += th.generalized_force(th.thrust_n(speed), angle);
     }
@@ -610,16 +623,10 @@ fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h
 /// Sum of fin loads at a stage of the step in the relative flow `nu_r`, deflections in
 /// closed form.
 #[inline]
-fn fin_load(fins: &[Fin], steps: &[FinStep], stage: Stage, nu_r: &Vector6) -> Vector6 {
-    let k = match stage {
-        Stage::Start => 0,
-        Stage::Mid => 1,
-        Stage::End => 2,
-    };
+fn fin_load(fins: &[Fin], steps: &[LagStep], stage: Stage, nu_r: &Vector6) -> Vector6 {
     let mut tau = Vector6::zeros();
     for (fin, fs) in fins.iter().zip(steps) {
-        let angle = fs.command + (fs.angle0 - fs.command) * fs.decay[k];
-        tau += fin.generalized_force(angle, nu_r);
+        tau += fin.generalized_force(fs.at(stage), nu_r);
     }
     tau
 }

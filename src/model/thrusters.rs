@@ -113,12 +113,6 @@ impl Thruster {
         }
     }
 
-    /// exp(-dt/T): the fraction of the speed error left after `dt` seconds.
-    #[inline]
-    pub fn speed_decay(&self, dt_s: f64) -> f64 {
-        first_order_decay(self.time_constant_s, dt_s)
-    }
-
     /// The azimuth angle after `dt_s` seconds turning from `angle_rad` toward `command_rad`
     /// at the rate limit: exact for a command held over dt.
     #[inline]

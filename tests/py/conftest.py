@@ -215,26 +215,37 @@ class Peer:
         r = DataReader(self.dp, resp_topic, qos=ROS_DEFAULT_QOS)
         return w, r
 
-    def call(self, client, request, timeout=10.0):
-        """Send `request` (a *Request struct with the Cyclone header) and wait for its reply."""
+    def call(self, client, request, timeout=10.0, resend_s=0.3):
+        """Send `request` (a *Request struct with the Cyclone header) and wait for its reply.
+
+        Discovery is asymmetric: our side may see the match before the node's reply writer
+        has matched our reader, and a reply to a reader it does not know yet is lost
+        (volatile). So until a client has had its first reply, its request is sent again
+        (with a new sequence number) every `resend_s` until one is answered: a client's
+        first request must be idempotent (a query, a pause, a refused step)."""
         w, r = client
-        if id(w) not in self._settled:
-            self.wait_matched(w, 1, timeout)
-            self.wait_matched(r, 1, timeout)
-            # Discovery is asymmetric: our side may see the match before the node's side
-            # does, and a reply to a reader the node does not know yet is lost (volatile).
-            time.sleep(0.5)
+        self.wait_matched(w, 1, timeout)
+        self.wait_matched(r, 1, timeout)
+        guid_low = list(self.dp.guid.bytes[8:16])
+        first = id(w) not in self._settled
+        sent = set()
+        deadline = time.monotonic() + timeout
+        while True:
+            seq = next(Peer._seq)
+            request.client_guid_low = guid_low
+            request.seq_high, request.seq_low = seq >> 32, seq & 0xFFFFFFFF
+            sent.add(seq & 0xFFFFFFFF)
+            w.write(request)
+            wait = min(resend_s, deadline - time.monotonic()) if first else deadline - time.monotonic()
+            try:
+                got = self.take_until(r, lambda s: s.seq_low in sent and list(s.client_guid_low) == guid_low,
+                                      max(wait, 0.0))
+            except AssertionError:
+                if time.monotonic() >= deadline:
+                    raise AssertionError(f"no reply within {timeout} s ({len(sent)} requests sent)") from None
+                continue
             self._settled.add(id(w))
-        seq = next(Peer._seq)
-        request.client_guid_low = list(self.dp.guid.bytes[8:16])
-        request.seq_high, request.seq_low = seq >> 32, seq & 0xFFFFFFFF
-        w.write(request)
-        got = self.take_until(
-            r,
-            lambda s: s.seq_low == (seq & 0xFFFFFFFF) and list(s.client_guid_low) == request.client_guid_low,
-            timeout,
-        )
-        return got[0]
+            return got[0]
 
 
 class SimNode:

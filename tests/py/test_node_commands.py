@@ -6,7 +6,7 @@ import time
 
 import ros_types as rt
 import vessel_files
-from conftest import COLLECT_QOS, Peer, scenario_yaml
+from conftest import COLLECT_QOS, Peer, scenario_yaml, stamp_ns
 
 NS = "/otter"
 
@@ -17,6 +17,29 @@ def _diag(p):
 
 def _values(d):
     return {kv.key: kv.value for kv in d.status[0].values}
+
+
+def _hold(write, reader, pred, timeout=10.0):
+    """Repeat `write()` every 50 ms, as a 20 Hz controller would, until the newest sample on
+    `reader` satisfies `pred`; returns it (fails with the last sample seen at the timeout)."""
+    deadline = time.monotonic() + timeout
+    last = None
+    while True:
+        write()
+        got = reader.take(N=1000)
+        last = got[-1] if got else last
+        if last is not None and pred(last):
+            return last
+        assert time.monotonic() < deadline, f"not reached within {timeout} s; last sample {last}"
+        time.sleep(0.05)
+
+
+def _next_report(diag, pred=lambda v: True, timeout=5.0):
+    """The first /diagnostics report published from now on whose values satisfy `pred` (the
+    queue is drained first: a report from before says nothing about what followed)."""
+    while diag.take(N=1000):
+        pass
+    return Peer.take_until(diag, lambda d: pred(_values(d)), timeout=timeout)[0]
 
 
 def test_thruster_commands_deliver_the_thrust_curve(sim):
@@ -32,31 +55,28 @@ def test_thruster_commands_deliver_the_thrust_curve(sim):
     k = th["port"]["thrust"]["k_ahead"]
     y_port, y_stbd = th["port"]["position_m"][1], th["starboard"]["position_m"][1]
 
-    # Both ahead at 60 rad/s through the array (vessel file order): after ten time
-    # constants the shafts have converged, f = K n^2 each.
-    for _ in range(20):
-        arr.write(rt.Float64MultiArray(data=[60.0, 60.0]))
-        time.sleep(0.05)
-    w = Peer.latest(thrust).wrench
-    assert abs(w.force.x - 2 * k * 60.0**2) < 1e-3 * 2 * k * 60.0**2
-    assert abs(w.torque.z) < 1e-9
+    # Both ahead at 60 rad/s through the array (vessel file order): the shafts converge
+    # (time constant 0.1 s) to f = K n^2 each, and stay there.
+    f = 2 * k * 60.0**2
+    _hold(lambda: arr.write(rt.Float64MultiArray(data=[60.0, 60.0])), thrust,
+          lambda m: abs(m.wrench.force.x - f) < 1e-3 * f)
+    for m in Peer.take_until(thrust, count=5):
+        assert abs(m.wrench.force.x - f) < 1e-3 * f and abs(m.wrench.torque.z) < 1e-9
 
     # Differential through the per-thruster topics: yaw moment N = -(y_p f_p + y_s f_s) in
     # FRD (r x f, z component, f along x), and FLU's z axis is FRD's -z.
-    for _ in range(20):
-        port.write(rt.Float64(80.0))
-        stbd.write(rt.Float64(40.0))
-        time.sleep(0.05)
-    w = Peer.latest(thrust).wrench
     f_p, f_s = k * 80.0**2, k * 40.0**2
     n_frd = -(y_port * f_p + y_stbd * f_s)
+    w = _hold(lambda: (port.write(rt.Float64(80.0)), stbd.write(rt.Float64(40.0))), thrust,
+              lambda m: abs(m.wrench.torque.z - (-n_frd)) < 1e-3 * abs(n_frd)).wrench
     assert abs(w.force.x - (f_p + f_s)) < 1e-3 * (f_p + f_s)
     assert abs(w.torque.z - (-n_frd)) < 1e-3 * abs(n_frd)
     assert w.torque.z < 0, "port faster than starboard turns the bow to starboard: negative yaw in FLU"
 
 
 def test_nan_and_wrong_length_commands_are_dropped_and_counted(sim):
-    node = sim(scenario_yaml(mode="realtime", rate_hz=50))
+    # A 30 s watchdog: the valid command must hold without being repeated while we wait.
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, ros_extra="command_timeout_s: 30.0"))
     p = node.peer
     thrust = p.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
     odom = p.reader(f"{NS}/odom", rt.Odometry, qos=COLLECT_QOS)
@@ -66,8 +86,9 @@ def test_nan_and_wrong_length_commands_are_dropped_and_counted(sim):
     for e in (thrust, odom, diag, cmd, arr):
         Peer.wait_matched(e)
     cmd.write(rt.Wrench(force=rt.Vector3(25.0, 0, 0)))
-    time.sleep(0.2)
-    assert abs(Peer.latest(thrust).wrench.force.x - 25.0) < 1e-9
+    assert Peer.take_until(thrust, lambda m: m.wrench.force.x == 25.0, timeout=5)
+    # Nothing dropped yet: the count below is ours.
+    assert int(_values(_next_report(diag))["commands_dropped"]) == 0
     bad = [
         rt.Wrench(force=rt.Vector3(math.nan, 0, 0)),
         rt.Wrench(torque=rt.Vector3(0, 0, math.inf)),
@@ -77,16 +98,19 @@ def test_nan_and_wrong_length_commands_are_dropped_and_counted(sim):
         cmd.write(m)
     arr.write(rt.Float64MultiArray(data=[10.0, 10.0, 10.0]))  # three values for two thrusters
     arr.write(rt.Float64MultiArray(data=[10.0, math.nan]))
-    time.sleep(0.3)
-    w = Peer.latest(thrust).wrench
-    assert abs(w.force.x - 25.0) < 1e-9 and w.torque.z == 0.0, "the last valid command still applies"
-    o = Peer.latest(odom)
-    assert all(math.isfinite(v) for v in (o.pose.pose.position.x, o.twist.twist.linear.x, o.twist.twist.angular.z))
-    cmd.write(rt.Wrench(force=rt.Vector3(25.0, 0, 0)))  # keep the watchdog quiet
-    d = Peer.take_until(diag, count=1, timeout=3)[0]
+    # Wait until the node has seen all five (counted), then look at what it integrated.
+    d = _next_report(diag, lambda v: int(v["commands_dropped"]) >= 5)
     v = _values(d)
     assert int(v["commands_dropped"]) == 5
     assert int(v["commands_received"]) >= 1
+    t_report = stamp_ns(d.header.stamp)
+    after = Peer.take_until(thrust, lambda m: stamp_ns(m.header.stamp) > t_report, count=3)
+    for m in after:
+        w = m.wrench
+        assert w.force.x == 25.0 and w.force.y == 0.0 and w.torque.z == 0.0, "the last valid command still applies"
+    o = Peer.latest(odom)
+    assert all(math.isfinite(v) for v in (o.pose.pose.position.x, o.twist.twist.linear.x, o.twist.twist.angular.z))
+    assert int(_values(_next_report(diag))["commands_dropped"]) == 5, "and no more"
 
 
 def test_watchdog_zeroes_thrust_after_the_timeout(sim):
@@ -135,13 +159,11 @@ def test_azimuth_thruster_angle_turns_the_thrust_and_its_frame(sim, tmp_path):
     for e in (thrust, tf, speed, angle):
         Peer.wait_matched(e)
     a = 0.5  # rad, FLU: toward port
-    for _ in range(25):
-        speed.write(rt.Float64(80.0))
-        angle.write(rt.Float64(a))
-        time.sleep(0.05)
     k = vessel_files.thrusters("otter")[0]["thrust"]["k_ahead"]
     f = k * 80.0**2
-    w = Peer.latest(thrust).wrench
+    # The mount turns at 90 deg/s (0.5 rad in 0.32 s), the shaft with its 0.1 s lag.
+    w = _hold(lambda: (speed.write(rt.Float64(80.0)), angle.write(rt.Float64(a))), thrust,
+              lambda m: abs(m.wrench.force.y - f * math.sin(a)) < 1e-3 * f and abs(m.wrench.force.x - f * math.cos(a)) < 1e-3 * f).wrench
     assert abs(w.force.x - f * math.cos(a)) < 1e-3 * f and abs(w.force.y - f * math.sin(a)) < 1e-3 * f
     frames = [t for m in Peer.collect({"t": tf}, 0.3)["t"] for t in m.transforms if t.child_frame_id == "otter/thruster_port"]
     assert frames and frames[-1].header.frame_id == "otter/base_link"

@@ -4,6 +4,7 @@ the ROS 2 Jazzy and Humble type stores: message counts, header stamps monotonic 
 /clock, no decode failures, and nothing the node publishes left out."""
 
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -19,6 +20,7 @@ from loop_support import TOOLS, scenario, set_key
 
 SIM_S, RATE_HZ, PUBLISH_HZ = 30, 100, 50
 TICK_NS = 1_000_000_000 // PUBLISH_HZ
+STEP_NS = 1_000_000_000 // RATE_HZ  # a ~/step publishes the one physics tick it makes
 N_TICKS = SIM_S * PUBLISH_HZ
 
 
@@ -37,10 +39,20 @@ def _remote(peer, kind):
     return [s for s in table.values() if s.participant_key != peer.dp.guid and s.topic_name.startswith("rt/")]
 
 
+# Published once per tick (a ~/step publishes each once); the others are latched, 1 Hz of
+# wall time, or published on events.
+NOT_PER_TICK = {"/rosout", "/parameter_events", "/tf_static", "/diagnostics"}
+
+
+def _per_tick(topics):
+    return sorted(t for t in topics if t not in NOT_PER_TICK)
+
+
 @pytest.fixture(scope="module")
 def bags(tmp_path_factory):
-    """Start the simulator at 4x real time and pause it, start both recorders, resume once
-    they are matched on every topic, record until the simulator exits at its duration."""
+    """Start the simulator at 4x real time and pause it, start both recorders, step the
+    paused simulator until each recorder has recorded every per-tick topic (its writers have
+    matched the recorders), resume, record until the simulator exits at its duration."""
     from conftest import start_node
 
     out = tmp_path_factory.mktemp("bags")
@@ -56,21 +68,47 @@ def bags(tmp_path_factory):
     try:
         pause = peer.service_client("/otter/vessel_sim/pause", rt.SetBoolRequest, rt.SetBoolResponse)
         assert peer.call(pause, rt.SetBoolRequest(data=True)).success
-        time.sleep(1.0)  # every publication discovered
-        node_topics = {s.topic_name[2:] for s in _remote(peer, "pub")}
+        # Every publication discovered: the node's ~/step service (the last endpoint it
+        # creates) and its per-tick topics, the same set twice in a row.
+        peer.wait_remote("sub", "rq/otter/vessel_sim/stepRequest")
+        deadline = time.monotonic() + 30
+        node_topics = set()
+        while True:
+            seen = {s.topic_name[2:] for s in _remote(peer, "pub")}
+            if seen == node_topics and "/otter/odom" in seen and "/clock" in seen:
+                break
+            assert time.monotonic() < deadline, f"publications still changing: {seen ^ node_topics}"
+            node_topics = seen
+            time.sleep(0.2)
+        ready = {storage: out / f"{storage}.ready" for storage in ("mcap", "sqlite3")}
         for storage in ("mcap", "sqlite3"):
             procs[storage] = subprocess.Popen(
-                [sys.executable, str(TOOLS / "record.py"), str(out / storage), "-a", "--storage", storage, "--use-sim-time"],
-                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                [sys.executable, str(pathlib.Path(__file__).with_name("record_ready.py")), str(out / storage), "-a",
+                 "--storage", storage, "--use-sim-time"],
+                env=dict(env, RECORD_READY_TOPICS=",".join(_per_tick(node_topics)), RECORD_READY_FILE=str(ready[storage])),
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
             )
         # Matched when the node's topics each have two remote readers (the recorders).
         deadline = time.monotonic() + 30
         while not all(sum(1 for s in _remote(peer, "sub") if s.topic_name == "rt" + t) >= 2 for t in node_topics):
             assert time.monotonic() < deadline, "recorders did not subscribe to every topic"
             time.sleep(0.1)
-        time.sleep(1.0)  # and the node's writers have matched them
+        # ...and the node's writers have matched them: step until both have recorded a tick
+        # on every per-tick topic (a step's samples reach only the readers matched by then).
+        step = peer.service_client("/otter/vessel_sim/step", rt.TriggerRequest, rt.TriggerResponse)
+        steps = 0
+        while not all(f.exists() for f in ready.values()):
+            assert time.monotonic() < deadline, f"recorders not matched after {steps} steps"
+            assert peer.call(step, rt.TriggerRequest()).success
+            steps += 1
+            t_wait = time.monotonic() + 0.5
+            while not all(f.exists() for f in ready.values()) and time.monotonic() < t_wait:
+                time.sleep(0.02)
+        print(f"recorders matched after {steps} step(s)")
         assert peer.call(pause, rt.SetBoolRequest(data=False)).success
         node.proc.wait(timeout=SIM_S / 4.0 + 60)
+        # The node's writers outlived its loop by 1.5 s, so the last tick was sent before it
+        # exited; this leaves the recorders' receive threads time to hand it over.
         time.sleep(1.0)
     finally:
         node.stop()
@@ -79,13 +117,13 @@ def bags(tmp_path_factory):
         logs = {k: p.communicate(timeout=30) for k, p in procs.items()}
     for k, p in procs.items():
         assert p.returncode == 0, logs[k]
-    return {k: out / k for k in procs}, node_topics, logs
+    return {k: out / k for k in procs}, node_topics, logs, steps
 
 
 @pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
 @pytest.mark.parametrize("distro", [Stores.ROS2_JAZZY, Stores.ROS2_HUMBLE])
 def test_every_topic_recorded_and_read_back(bags, storage, distro):
-    paths, node_topics, logs = bags
+    paths, node_topics, logs, steps = bags
     store = get_typestore(distro)
     per_topic, clock, bag_times = {}, [], {}
     suffix = {"mcap": ".mcap", "sqlite3": ".db3"}[storage]
@@ -102,11 +140,18 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
     missing = node_topics - set(topics)
     assert not missing, f"not recorded: {missing}; recorder said {logs[storage][1]}"
     assert "skipped" not in logs[storage][1]
-    # From the first tick after the pause to the last before the exit, every tick, once.
+    # From the tick at which both recorders had every per-tick topic (one of the steps made
+    # while paused) to the last before the exit, every tick, once.
     assert clock == sorted(set(clock)), "/clock increasing"
-    assert all(b - a == TICK_NS for a, b in zip(clock, clock[1:])), "no tick missing on /clock"
+    # The steps made while paused publish each physics tick (10 ms); once running, every
+    # published tick (20 ms).
+    gaps = [b - a for a, b in zip(clock, clock[1:])]
+    assert all(g in (STEP_NS, TICK_NS) for g in gaps[:steps]) and all(g == TICK_NS for g in gaps[steps:]), \
+        f"no tick missing on /clock: {[(i, g) for i, g in enumerate(gaps) if g != TICK_NS][:5]} ({steps} steps)"
     assert clock[-1] - clock[0] >= SIM_S * 1_000_000_000, "30 simulated seconds recorded"
-    expected = clock
+    t_ready = max(_stamps(per_topic[t][0])[0] if t != "/clock" else clock[0] for t in _per_tick(node_topics))
+    assert t_ready <= clock[0] + (steps - 1) * TICK_NS, "every topic was matched before the resume"
+    expected = [c for c in clock if c >= t_ready]
     counts = {t: len(m) for t, m in per_topic.items()}
     print(storage, distro.name, counts)
     clock_set = set(clock)
@@ -121,7 +166,7 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
             # Published once a second of wall time, stamped with the last published tick:
             # a /clock value (one before the first recorded tick may precede the recording).
             assert all(s in clock_set for s in stamps if s >= clock[0]), f"/diagnostics: {stamps}"
-            assert all(s % TICK_NS == 0 and clock[0] - TICK_NS <= s <= clock[-1] for s in stamps)
+            assert all(s % STEP_NS == 0 and clock[0] - TICK_NS <= s <= clock[-1] for s in stamps)
             assert stamps == sorted(stamps)
             continue
         assert all(s in clock_set for s in stamps), f"{topic}: stamps not on /clock: {[s for s in stamps if s not in clock_set][:5]}, clock {clock[:3]}..{clock[-3:]}"
@@ -130,6 +175,6 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
         assert all(b >= a for a, b in zip(bag_times[topic], bag_times[topic][1:])), f"{topic}: bag time"
         if topic.startswith("/otter/") and topic.split("/")[-1] in ("odom", "pose", "twist", "accel") or "/wrench/" in topic:
             # Every tick once: the same count as /clock, the same stamps.
-            assert heads == expected, topic
+            assert [h for h in heads if h >= t_ready] == expected, topic
     assert counts["/otter/odom"] == len(clock) >= N_TICKS
     assert counts.get("/diagnostics", 0) >= 2  # 1 Hz of wall time, 7.5 s

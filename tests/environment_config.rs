@@ -10,7 +10,9 @@ use vessel_sim::config::environment::{
 };
 use vessel_sim::config::ConfigError;
 use vessel_sim::model::environment::Environment;
-use vessel_sim::model::Vector6;
+use vessel_sim::model::kinematics::rotation_zyx;
+use vessel_sim::model::vessel::current_in_body;
+use vessel_sim::model::{Vector3, Vector6};
 
 fn build(text: &str, seed: u64) -> Result<Environment, ConfigError> {
     let cfg = EnvironmentConfig::from_scenario_yaml("scenario.yaml", text)?;
@@ -67,9 +69,10 @@ fn the_documented_example_builds() {
     let s = env.sample(0.0, &Vector6::zeros(), &Vector6::zeros());
     // Wind FROM 45 deg: the air moves toward 225 deg (south-west).
     assert!(s.wind_ned_mps[0] < 0.0 && s.wind_ned_mps[1] < 0.0);
-    // Current TO 90 deg (east), tilted 2 deg down.
+    // Current TO 90 deg (east) with alpha_c = 2 deg: (47)-(49) give w_c = V sin(alpha) cos(beta),
+    // zero for a flow due east, whatever alpha (by value: `three_d_current_follows_46_to_49`).
     let c = s.current_ned_mps;
-    assert!((c.norm() - 0.5).abs() < 1e-12 && c[1] > 0.49 && c[2] > 0.0);
+    assert!((c.norm() - 0.5).abs() < 1e-12 && c[1] > 0.49 && c[2].abs() < 1e-15);
     assert!(s.wave_elevation_m.abs() < 10.0);
     // The calm default and an empty section.
     assert!(build("name: x\n", 1).unwrap().waves().is_none());
@@ -412,4 +415,81 @@ fn the_documented_schema_examples_are_valid() {
     let v: serde_yaml::Value = serde_yaml::from_str(&blocks[2]).unwrap();
     let cl: VesselCurrentLoadConfig = serde_yaml::from_value(v["current_load"].clone()).unwrap();
     cl.build("doc", &blocks[2], "current_load").unwrap();
+}
+
+/// The NED current of a constant 3-D current section (46)-(49), m/s.
+fn current_3d(speed_mps: f64, direction_to_deg: f64, alpha_deg: f64) -> Vector3 {
+    let text = format!(
+        "environment:\n  current:\n    speed_mps: {speed_mps}\n    direction_to_deg: {direction_to_deg}\n    angle_of_attack_deg: {alpha_deg}\n"
+    );
+    build(&text, 1)
+        .unwrap()
+        .sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+        .current_ned_mps
+}
+
+#[test]
+fn three_d_current_follows_46_to_49() {
+    let v = 0.8;
+    let a = 2.0_f64.to_radians();
+    // beta = 0 (toward North), alpha = 2 deg down: V (cos alpha, 0, sin alpha).
+    let c = current_3d(v, 0.0, 2.0);
+    let expect = Vector3::new(v * a.cos(), 0.0, v * a.sin());
+    assert!((c - expect).amax() < 1e-12, "{c:?} vs {expect:?}");
+    // beta = 90 deg: u_c = V cos(alpha) cos(beta) and w_c = V sin(alpha) cos(beta) vanish.
+    let c = current_3d(v, 90.0, 2.0);
+    assert!(
+        c[2].abs() < 1e-15 && c[0].abs() < 1e-15 && (c[1] - v).abs() < 1e-15,
+        "{c:?}"
+    );
+    // A general direction, written out from (47)-(49): beta = 150 deg, alpha = -5 deg (up).
+    let (b, a) = (150.0_f64.to_radians(), (-5.0_f64).to_radians());
+    let c = current_3d(v, 150.0, -5.0);
+    let expect = Vector3::new(v * a.cos() * b.cos(), v * b.sin(), v * a.sin() * b.cos());
+    assert!((c - expect).amax() < 1e-12, "{c:?} vs {expect:?}");
+    // Without angle_of_attack_deg: the 2-D model, horizontal.
+    let c2 = build(
+        "environment:\n  current: {speed_mps: 0.8, direction_to_deg: 150}\n",
+        1,
+    )
+    .unwrap()
+    .sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+    .current_ned_mps;
+    assert!((c2 - Vector3::new(v * b.cos(), v * b.sin(), 0.0)).amax() < 1e-12);
+
+    // BODY components v_c^b = R(Theta)^T v_c^n at roll 10, pitch -7, yaw 40 deg, from the
+    // entries of R = Rz Ry Rx written out (Fossen 2021, (2.18)), and (30) for the derivative.
+    let (phi, theta, psi) = (
+        10.0_f64.to_radians(),
+        (-7.0_f64).to_radians(),
+        40.0_f64.to_radians(),
+    );
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = psi.sin_cos();
+    let r = [
+        [cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
+        [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
+        [-st, ct * sf, ct * cf],
+    ];
+    let body: Vec<f64> = (0..3)
+        .map(|j| (0..3).map(|i| r[i][j] * c[i]).sum())
+        .collect();
+    let omega = Vector3::new(0.05, -0.02, 0.1);
+    let (nu_c, nu_c_dot) = current_in_body(&rotation_zyx(phi, theta, psi), &c, &omega);
+    for j in 0..3 {
+        assert!(
+            (nu_c[j] - body[j]).abs() < 1e-12,
+            "body {j}: {} vs {}",
+            nu_c[j],
+            body[j]
+        );
+        assert_eq!(nu_c[j + 3], 0.0, "irrotational (27)");
+    }
+    // A current constant in NED seen from a turning body: d/dt v_c^b = -S(omega) v_c^b.
+    let vb = Vector3::new(body[0], body[1], body[2]);
+    let expect_dot = -omega.cross(&vb);
+    assert!((Vector3::new(nu_c_dot[0], nu_c_dot[1], nu_c_dot[2]) - expect_dot).amax() < 1e-12);
+    // Vertical flow shows in BODY: pitched, a horizontal current gains a body-z part.
+    assert!(nu_c[2].abs() > 0.01);
 }

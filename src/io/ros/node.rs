@@ -1486,7 +1486,8 @@ impl Loop {
                     }
                 }
             }
-            step_once = false;
+            let stepped = std::mem::take(&mut step_once);
+            let before = tick;
             self.tick(
                 &mut stats,
                 &mut tick,
@@ -1497,6 +1498,13 @@ impl Loop {
                 &mut fault,
                 &mut last_published_stamp,
             );
+            // A `~/step` shows the state it reached (/clock included) even between
+            // publishing ticks: a user stepping a paused run sees every step.
+            if stepped && tick > before && !tick.is_multiple_of(self.plan.publish_every) {
+                let stamp = self.stamp(epoch_ns, tick, step_ns);
+                self.publish_state(stamp, &mut stats);
+                last_published_stamp = stamp.to_nanos();
+            }
         }
 
         let wall = started.elapsed().as_secs_f64();

@@ -18,13 +18,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import rclpy  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
 
 import marine_frames  # noqa: E402
+from ros_main import spin_until_signal  # noqa: E402
 from otter_autopilot.control_law import HeadingSpeedAutopilot  # noqa: E402
 
 
@@ -72,15 +72,7 @@ class OtterAutopilotNode(Node):
 
 
 def main():
-    rclpy.init()
-    node = OtterAutopilotNode()
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_until_signal(OtterAutopilotNode)
 
 
 if __name__ == "__main__":

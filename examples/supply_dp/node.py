@@ -16,13 +16,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import rclpy  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 
 import marine_frames  # noqa: E402
+from ros_main import spin_until_signal  # noqa: E402
 from supply_dp.control_law import DpController, DpTuning  # noqa: E402
 
 
@@ -98,15 +98,7 @@ class SupplyDpNode(Node):
 
 
 def main():
-    rclpy.init()
-    node = SupplyDpNode()
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_until_signal(SupplyDpNode)
 
 
 if __name__ == "__main__":

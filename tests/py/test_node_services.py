@@ -1,5 +1,6 @@
-"""~/reset, ~/pause and ~/step over real DDS, in both service framings: the rmw_cyclonedds
-one (16-byte header in the payload) and Fast DDS's (request id in inline QoS)."""
+"""~/reset, ~/pause and ~/step over real DDS in the rmw_cyclonedds service framing (16-byte
+header in the payload). Fast DDS's framing is tested with real rclpy clients
+(tests/rclpy/test_rclpy_services.py)."""
 
 import time
 
@@ -67,22 +68,3 @@ def test_pause_step_resume_and_reset(sim):
     assert abs(back.pose.pose.position.x) < 0.05 and abs(back.pose.pose.position.y) < 0.05
     # The clock keeps running forward across a reset (tf buffers and bags stay valid).
     assert stamp_ns(back.header.stamp) > stamp_ns(moved.header.stamp)
-
-
-def test_fast_dds_framing_when_configured(sim):
-    # The Fast DDS ("Enhanced") mapping has no header in the payload. Cyclone's Python API
-    # cannot set the related-sample-identity inline QoS a Fast DDS client sends, so the
-    # node falls back to the request's own sample identity; the payload framing is what
-    # this checks.
-    node = sim(scenario_yaml(mode="paused", rate_hz=50, ros_extra="service_mapping: fastdds").replace(
-        "  service_mapping: cyclonedds\n", ""))
-    p = node.peer
-    clock = _clock(p)
-    w, r = p.service_client(f"{SRV}/step", rt.TriggerRequestPlain, rt.TriggerResponsePlain)
-    Peer.wait_matched(w)
-    Peer.wait_matched(r)
-    clock.take(N=1000)
-    w.write(rt.TriggerRequestPlain())
-    resp = Peer.take_until(r, count=1)[0]
-    assert resp.success and "stepped" in resp.message
-    assert len(Peer.take_until(clock, count=1)) == 1

@@ -43,8 +43,10 @@ def test_environment_parameters_change_the_running_sea(sim):
     got = Peer.collect({"e": elevation, "w": waves}, 1.0)
     zs = [m.point.z for m in got["e"]]
     assert max(zs) - min(zs) > 0.01, "the sea surface moves at the craft"
-    # (Wave loads need the vessel's RAO tables; the Otter's file has none yet.)
-    assert got["w"], "wrench/waves is published"
+    # The Otter's Froude-Krylov pontoons load it in heave as the surface moves (content per
+    # stamp: test_node_loads.py).
+    fz = [m.wrench.force.z for m in got["w"]]
+    assert max(fz) - min(fz) > 50.0, "wrench/waves follows the sea"
 
     ls = p.service_client(f"{SRV}/list_parameters", rt.ListParametersRequest, rt.ListParametersResponse)
     names = p.call(ls, rt.ListParametersRequest()).result.names

@@ -44,3 +44,16 @@ VESSEL_SIM_RCLPY_DISTROS="$rclpy_distros" unshare -n bash -c '
   bash tests/rclpy/run.sh $VESSEL_SIM_RCLPY_DISTROS || rc=$?
   exit $rc
 ' "$venv/bin/python" "$@"
+
+# The Humble build (24-byte GIDs), in its own target dir so that target/release keeps the
+# default (Jazzy) binary; a subset of the DDS tests against it, which also checks that the
+# GIDs on the wire are Humble's (test_node_distro.py).
+CARGO_TARGET_DIR="$repo/target/humble" cargo build --release --locked --no-default-features --features ros,humble
+VESSEL_SIM_BIN="$repo/target/humble/release/vessel-sim" VESSEL_SIM_DISTRO=humble unshare -n bash -c '
+  set -e
+  ip link set lo up
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+  exec "$0" -m pytest -q -p no:cacheprovider tests/py/test_node_distro.py tests/py/test_node_raw_cdr.py \
+    tests/py/test_node_topics.py tests/py/test_node_services.py tests/py/test_node_params.py tests/py/test_node_loads.py
+' "$venv/bin/python"

@@ -64,12 +64,18 @@ def test_wrench_accelerates_the_hull_as_m_nu_dot_equals_tau(sim):
     assert ob[-1].twist.twist.linear.x - oa[-1].twist.twist.linear.x > 0.8 * expect[0] * 9 * 0.01
 
 
+YAW_SET_RAD = 0.5  # ENU
+
+
+def _yaw(o):
+    q = o.pose.pose.orientation
+    return np.arctan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y**2 + q.z**2))
+
+
 def heading_law(o):
     # A PD yaw controller toward ENU yaw 0.5 rad, and a constant push.
-    q = o.pose.pose.orientation
-    yaw = np.arctan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y**2 + q.z**2))
     r = o.twist.twist.angular.z
-    return (40.0, 0.0, 0.0), (0.0, 0.0, 30.0 * np.sin(0.5 - yaw) - 10.0 * r)
+    return (40.0, 0.0, 0.0), (0.0, 0.0, 30.0 * np.sin(YAW_SET_RAD - _yaw(o)) - 10.0 * r)
 
 
 def test_closed_loop_in_lockstep_is_deterministic(sim):
@@ -79,8 +85,15 @@ def test_closed_loop_in_lockstep_is_deterministic(sim):
     for a, b in zip(first, second):
         assert a.header.stamp == b.header.stamp
         assert a.pose == b.pose and a.twist == b.twist
-    # ...and the loop did something: the heading moved toward the set-point.
+    # ...and the loop did something: the push made way, and the heading moved from North
+    # (ENU yaw pi/2) toward its set-point of 0.5 rad, turning clockwise all the way.
     assert first[-1].twist.twist.linear.x > 0.3
+    yaws = np.array([_yaw(o) for o in first])
+    print(f"lockstep: yaw {yaws[0]:.4f} -> {yaws[-1]:.4f} rad (set-point {YAW_SET_RAD}), yaw rate at the end "
+          f"{first[-1].twist.twist.angular.z:.4f} rad/s")
+    assert abs(yaws[0] - np.pi / 2) < 1e-9, "starts heading North"
+    assert abs(YAW_SET_RAD - yaws[-1]) < 0.85 * abs(YAW_SET_RAD - yaws[0]), "closer to the set-point by 15 % in 1.5 s"
+    assert np.all(np.diff(yaws[10:]) < 0) and first[-1].twist.twist.angular.z < -0.1, "turning toward it"
 
 
 def test_lockstep_waits_for_its_controller_then_times_out_and_counts(sim):

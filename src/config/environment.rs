@@ -88,6 +88,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 use serde_yaml::Value;
 
+use super::limits::{self as lim, Range};
 use super::ConfigError;
 use crate::model::environment::current::{CurrentModel, ZeroSpeedCurrentLoad};
 use crate::model::environment::gauss_markov::GaussMarkov;
@@ -479,6 +480,11 @@ impl Ctx<'_> {
         }
     }
 
+    /// `x` inside its physical `range`, else the key, the value and the range.
+    fn within(&self, key: &str, x: f64, range: &Range) -> Result<f64, ConfigError> {
+        range.check(x).map_err(|m| self.err(key, m))
+    }
+
     fn count(&self, key: &str, n: usize, max: usize) -> Result<usize, ConfigError> {
         if (1..=max).contains(&n) {
             Ok(n)
@@ -505,10 +511,15 @@ fn angle_process(
     let (mu, sigma) = match cfg {
         None => (0.0, 0.0),
         Some(c) => (
-            ctx.non_negative(&format!("{key}.mu_per_s"), c.mu_per_s)?,
-            ctx.non_negative(
+            ctx.within(
+                &format!("{key}.mu_per_s"),
+                c.mu_per_s,
+                &lim::GAUSS_MARKOV_MU_PER_S,
+            )?,
+            ctx.within(
                 &format!("{key}.sigma_deg_per_sqrt_s"),
                 c.sigma_deg_per_sqrt_s,
+                &lim::GAUSS_MARKOV_SIGMA_DEG,
             )?
             .to_radians(),
         ),
@@ -528,15 +539,21 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
     let hs = |ctx: &Ctx| -> Result<f64, ConfigError> {
         match w.hs_m {
             None => Err(ctx.err("hs_m", format!("the {kind} spectrum needs hs_m (m)"))),
-            Some(h) => ctx.positive("hs_m", h),
+            Some(h) => ctx.within("hs_m", h, &lim::WAVE_HS_M),
         }
     };
     // The one period-like key that gives the spectrum's frequency scale.
     let peak = |ctx: &Ctx| -> Result<(f64, &'static str), ConfigError> {
         match (w.tp_s, w.w0_rad_s) {
             (Some(_), Some(_)) => Err(ctx.err("w0_rad_s", "give tp_s or w0_rad_s, not both")),
-            (Some(t), None) => Ok((2.0 * PI / ctx.positive("tp_s", t)?, "tp_s")),
-            (None, Some(w0)) => Ok((ctx.positive("w0_rad_s", w0)?, "w0_rad_s")),
+            (Some(t), None) => Ok((
+                2.0 * PI / ctx.within("tp_s", t, &lim::WAVE_PERIOD_S)?,
+                "tp_s",
+            )),
+            (None, Some(w0)) => Ok((
+                ctx.within("w0_rad_s", w0, &lim::WAVE_FREQUENCY_RAD_S)?,
+                "w0_rad_s",
+            )),
             (None, None) => Err(ctx.err(
                 "tp_s",
                 format!("the {kind} spectrum needs tp_s (s) or w0_rad_s (rad/s)"),
@@ -574,8 +591,8 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
             let f = w
                 .fetch_m
                 .ok_or_else(|| ctx.err("fetch_m", "jonswap_fetch needs fetch_m (m)"))?;
-            let v = ctx.positive("wind_speed_10m_mps", v)?;
-            let f = ctx.positive("fetch_m", f)?;
+            let v = ctx.within("wind_speed_10m_mps", v, &lim::WIND_SPEED_POSITIVE_MPS)?;
+            let f = ctx.within("fetch_m", f, &lim::FETCH_M)?;
             WaveSpectrum::jonswap_fetch(v, f).map_err(|e| refuse("fetch_m", e))
         }
         SpectrumKind::PiersonMoskowitz => {
@@ -585,10 +602,12 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
             ctx.unused("tz_s", w.tz_s.is_some(), &not_for)?;
             ctx.unused("gamma", w.gamma.is_some(), &not_for)?;
             let v20 = match (w.wind_speed_20m_mps, w.hs_m) {
-                (Some(v), None) => ctx.positive("wind_speed_20m_mps", v)?,
+                (Some(v), None) => {
+                    ctx.within("wind_speed_20m_mps", v, &lim::WIND_SPEED_POSITIVE_MPS)?
+                }
                 (None, Some(h)) => {
                     // Hs = 2 sqrt(A / B) for S = A w^-5 exp(-B w^-4).
-                    let h = ctx.positive("hs_m", h)?;
+                    let h = ctx.within("hs_m", h, &lim::WAVE_HS_M)?;
                     let b = 4.0 * 8.1e-3 * GRAVITY_M_S2.powi(2) / (h * h);
                     GRAVITY_M_S2 / (b / 0.74).powf(0.25)
                 }
@@ -616,6 +635,11 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
                 &not_for,
             )?;
             let h = hs(ctx)?;
+            for (key, t) in [("tp_s", w.tp_s), ("t1_s", w.t1_s), ("tz_s", w.tz_s)] {
+                if let Some(t) = t {
+                    ctx.within(key, t, &lim::WAVE_PERIOD_S)?;
+                }
+            }
             match (w.tp_s, w.t1_s, w.tz_s) {
                 (Some(t), None, None) => WaveSpectrum::ittc_t0(h, t).map_err(|e| refuse("tp_s", e)),
                 (None, Some(t), None) => WaveSpectrum::ittc_t1(h, t).map_err(|e| refuse("t1_s", e)),
@@ -659,15 +683,19 @@ fn build_spectrum(ctx: &Ctx, w: &WavesConfig) -> Result<WaveSpectrum, ConfigErro
 
 fn build_sea_state(ctx: &Ctx, w: &WavesConfig) -> Result<SeaState, ConfigError> {
     let spectrum = build_spectrum(ctx, w)?;
-    ctx.finite("direction_from_deg", w.direction_from_deg)?;
+    ctx.within(
+        "direction_from_deg",
+        w.direction_from_deg,
+        &lim::DIRECTION_DEG,
+    )?;
     let n = ctx.count("n_frequencies", w.n_frequencies, 10_000)?;
     let (lo_default, hi_default) = spectrum.energy_band();
     let lo = match w.omega_min_rad_s {
-        Some(x) => ctx.positive("omega_min_rad_s", x)?,
+        Some(x) => ctx.within("omega_min_rad_s", x, &lim::WAVE_BAND_RAD_S)?,
         None => lo_default,
     };
     let hi = match w.omega_max_rad_s {
-        Some(x) => ctx.positive("omega_max_rad_s", x)?,
+        Some(x) => ctx.within("omega_max_rad_s", x, &lim::WAVE_BAND_RAD_S)?,
         None => hi_default.max(lo * 1.01),
     };
     if hi <= lo {
@@ -679,7 +707,7 @@ fn build_sea_state(ctx: &Ctx, w: &WavesConfig) -> Result<SeaState, ConfigError> 
     let spreading = match &w.spreading {
         None => None,
         Some(s) => Some(Spreading {
-            s: ctx.positive("spreading.s", s.s)?,
+            s: ctx.within("spreading.s", s.s, &lim::SPREADING_S)?,
             n_directions: ctx.count("spreading.n_directions", s.n_directions, 180)?,
         }),
     };
@@ -700,22 +728,34 @@ fn build_sea_state(ctx: &Ctx, w: &WavesConfig) -> Result<SeaState, ConfigError> 
 }
 
 fn build_wind(ctx: &Ctx, w: &WindConfig, seed: u64) -> Result<WindModel, ConfigError> {
-    let speed = ctx.non_negative("speed_mps", w.speed_mps)?;
+    let speed = ctx.within("speed_mps", w.speed_mps, &lim::WIND_SPEED_MPS)?;
     let dir = ctx
-        .finite("direction_from_deg", w.direction_from_deg)?
+        .within(
+            "direction_from_deg",
+            w.direction_from_deg,
+            &lim::DIRECTION_DEG,
+        )?
         .to_radians();
-    let rho = ctx.positive("air_density_kg_m3", w.air_density_kg_m3)?;
+    let rho = ctx.within(
+        "air_density_kg_m3",
+        w.air_density_kg_m3,
+        &lim::AIR_DENSITY_KG_M3,
+    )?;
     let mut rng = Rng::for_source(seed, "gusts");
     let mut model = WindModel::new(speed, dir, rng.clone());
     model.air_density_kg_m3 = rho;
     if let Some(g) = &w.gusts {
         let spectrum = match g.spectrum {
             GustSpectrumKind::Harris => GustSpectrum::Harris {
-                length_scale_m: ctx
-                    .positive("gusts.length_scale_m", g.length_scale_m.unwrap_or(1800.0))?,
-                surface_drag_coefficient: ctx.positive(
+                length_scale_m: ctx.within(
+                    "gusts.length_scale_m",
+                    g.length_scale_m.unwrap_or(1800.0),
+                    &lim::GUST_LENGTH_SCALE_M,
+                )?,
+                surface_drag_coefficient: ctx.within(
                     "gusts.surface_drag_coefficient",
                     g.surface_drag_coefficient.unwrap_or(0.0026),
+                    &lim::SURFACE_DRAG_COEFFICIENT,
                 )?,
             },
             GustSpectrumKind::Norsok => {
@@ -730,8 +770,16 @@ fn build_wind(ctx: &Ctx, w: &WindConfig, seed: u64) -> Result<WindModel, ConfigE
             }
         };
         let n = ctx.count("gusts.n_frequencies", g.n_frequencies, 2000)?;
-        let lo = ctx.positive("gusts.frequency_min_hz", g.frequency_min_hz)?;
-        let hi = ctx.positive("gusts.frequency_max_hz", g.frequency_max_hz)?;
+        let lo = ctx.within(
+            "gusts.frequency_min_hz",
+            g.frequency_min_hz,
+            &lim::GUST_FREQUENCY_HZ,
+        )?;
+        let hi = ctx.within(
+            "gusts.frequency_max_hz",
+            g.frequency_max_hz,
+            &lim::GUST_FREQUENCY_HZ,
+        )?;
         if hi <= lo {
             return Err(ctx.err(
                 "gusts.frequency_max_hz",
@@ -750,24 +798,34 @@ fn build_wind(ctx: &Ctx, w: &WindConfig, seed: u64) -> Result<WindModel, ConfigE
 }
 
 fn build_current(ctx: &Ctx, c: &CurrentConfig, seed: u64) -> Result<CurrentModel, ConfigError> {
-    let v = ctx.non_negative("speed_mps", c.speed_mps)?;
+    let v = ctx.within("speed_mps", c.speed_mps, &lim::CURRENT_SPEED_MPS)?;
     let beta = ctx
-        .finite("direction_to_deg", c.direction_to_deg)?
+        .within("direction_to_deg", c.direction_to_deg, &lim::DIRECTION_DEG)?
         .to_radians();
     let gm = &c.gauss_markov;
     let speed = match &gm.speed {
         None => GaussMarkov::new(v, 0.0, 0.0, f64::NEG_INFINITY, f64::INFINITY),
         Some(s) => {
             let key = "gauss_markov.speed";
-            let mu = ctx.non_negative(&format!("{key}.mu_per_s"), s.mu_per_s)?;
-            let sigma = ctx.non_negative(
+            let mu = ctx.within(
+                &format!("{key}.mu_per_s"),
+                s.mu_per_s,
+                &lim::GAUSS_MARKOV_MU_PER_S,
+            )?;
+            let sigma = ctx.within(
                 &format!("{key}.sigma_mps_per_sqrt_s"),
                 s.sigma_mps_per_sqrt_s,
+                &lim::GAUSS_MARKOV_SIGMA_MPS,
             )?;
-            let min = ctx.non_negative(&format!("{key}.min_mps"), s.min_mps)?;
+            let min = ctx.within(
+                &format!("{key}.min_mps"),
+                s.min_mps,
+                &lim::CURRENT_SPEED_MPS,
+            )?;
+            // Unbounded by default: the process itself stays near its mean.
             let max = match s.max_mps {
-                Some(m) => ctx.positive(&format!("{key}.max_mps"), m)?,
-                None => f64::INFINITY,
+                Some(m) => ctx.within(&format!("{key}.max_mps"), m, &lim::CURRENT_SPEED_MPS)?,
+                None => lim::CURRENT_SPEED_MPS.hi,
             };
             if !(min <= v && v <= max) {
                 return Err(ctx.err(
@@ -849,12 +907,18 @@ impl VesselWindConfig {
         prefix: &str,
     ) -> Result<WindCoefficients, ConfigError> {
         let ctx = Ctx { file, text, prefix };
-        let a_f = ctx.positive("frontal_area_m2", self.frontal_area_m2)?;
-        let a_l = ctx.positive("lateral_area_m2", self.lateral_area_m2)?;
-        let l = ctx.positive("length_overall_m", self.length_overall_m)?;
+        let a_f = ctx.within("frontal_area_m2", self.frontal_area_m2, &lim::AREA_M2)?;
+        let a_l = ctx.within("lateral_area_m2", self.lateral_area_m2, &lim::AREA_M2)?;
+        let l = ctx.within("length_overall_m", self.length_overall_m, &lim::LENGTH_M)?;
         let s_h = ctx.non_negative("lateral_centroid_height_m", self.lateral_centroid_height_m)?;
-        let s_l = ctx.finite("lateral_centroid_x_m", self.lateral_centroid_x_m)?;
+        ctx.within("lateral_centroid_height_m", s_h, &lim::OFFSET_M)?;
+        let s_l = ctx.within(
+            "lateral_centroid_x_m",
+            self.lateral_centroid_x_m,
+            &lim::OFFSET_M,
+        )?;
         let h_f = ctx.non_negative("frontal_centroid_height_m", self.frontal_centroid_height_m)?;
+        ctx.within("frontal_centroid_height_m", h_f, &lim::OFFSET_M)?;
         let cctx = Ctx {
             file,
             text,
@@ -940,10 +1004,18 @@ impl VesselCurrentLoadConfig {
             .map(|r| (r.angle_deg, [r.cx, r.cy, 0.0, 0.0, 0.0, r.cn]))
             .collect();
         Ok(ZeroSpeedCurrentLoad {
-            water_density_kg_m3: ctx.positive("water_density_kg_m3", self.water_density_kg_m3)?,
-            frontal_area_m2: ctx.positive("frontal_area_m2", self.frontal_area_m2)?,
-            lateral_area_m2: ctx.positive("lateral_area_m2", self.lateral_area_m2)?,
-            length_overall_m: ctx.positive("length_overall_m", self.length_overall_m)?,
+            water_density_kg_m3: ctx.within(
+                "water_density_kg_m3",
+                self.water_density_kg_m3,
+                &lim::WATER_DENSITY_KG_M3,
+            )?,
+            frontal_area_m2: ctx.within("frontal_area_m2", self.frontal_area_m2, &lim::AREA_M2)?,
+            lateral_area_m2: ctx.within("lateral_area_m2", self.lateral_area_m2, &lim::AREA_M2)?,
+            length_overall_m: ctx.within(
+                "length_overall_m",
+                self.length_overall_m,
+                &lim::LENGTH_M,
+            )?,
             table: table_from_rows(&ctx, rows, self.symmetric)?,
         })
     }
@@ -977,13 +1049,8 @@ pub fn build_environment_with_current_load(
     origin: &str,
     text: &str,
 ) -> Result<Environment, ConfigError> {
-    if !(cfg.ramp_s.is_finite() && cfg.ramp_s >= 0.0) {
-        return Err(ConfigError::at(
-            origin,
-            text,
-            "environment.ramp_s",
-            format!("expected a duration >= 0 s, got {}", cfg.ramp_s),
-        ));
+    if let Err(m) = lim::RAMP_S.check(cfg.ramp_s) {
+        return Err(ConfigError::at(origin, text, "environment.ramp_s", m));
     }
     let mut env = Environment::calm().with_ramp(cfg.ramp_s);
     // The vessel's sections are checked even when the scenario has no wind or current.

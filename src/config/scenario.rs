@@ -44,6 +44,7 @@ use super::environment::{
     build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
 };
 use super::error::{parse_value, parse_yaml};
+use super::limits::{self as lim, Range};
 use super::rao_files::load_vessel_raos;
 use super::ros::RosConfig;
 use super::vessel::{LoadedVessel, VesselConfig, CATALOGUE};
@@ -346,16 +347,20 @@ impl Scenario {
         let err = |path: &str, msg: String| ConfigError::at(origin, text, path, msg);
 
         let sim = &file.simulation;
-        let pos = |path: &str, v: f64| -> Result<(), ConfigError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(err(path, format!("expected a finite number > 0, got {v}")))
-            }
+        let within = |path: &str, v: f64, range: &Range| -> Result<f64, ConfigError> {
+            range.check(v).map_err(|m| err(path, m))
         };
-        pos("simulation.rate_hz", sim.rate_hz)?;
-        pos("simulation.real_time_factor", sim.real_time_factor)?;
-        pos("simulation.lockstep_timeout_s", sim.lockstep_timeout_s)?;
+        within("simulation.rate_hz", sim.rate_hz, &lim::RATE_HZ)?;
+        within(
+            "simulation.real_time_factor",
+            sim.real_time_factor,
+            &lim::REAL_TIME_FACTOR,
+        )?;
+        within(
+            "simulation.lockstep_timeout_s",
+            sim.lockstep_timeout_s,
+            &lim::LOCKSTEP_TIMEOUT_S,
+        )?;
         if let Some(p) = sim.realtime_priority {
             if !(1..=99).contains(&p) {
                 return Err(err(
@@ -364,14 +369,14 @@ impl Scenario {
                 ));
             }
         }
-        if sim.substeps == 0 {
+        if !(1..=1000).contains(&sim.substeps) {
             return Err(err(
                 "simulation.substeps",
-                "expected an integer >= 1".into(),
+                format!("expected an integer in 1..=1000, got {}", sim.substeps),
             ));
         }
         if let Some(d) = sim.duration_s {
-            pos("simulation.duration_s", d)?;
+            within("simulation.duration_s", d, &lim::DURATION_S)?;
         }
 
         // The vessel: catalogue name, path, or inline mapping.
@@ -397,20 +402,22 @@ impl Scenario {
             })
         };
 
-        for (k, v) in [
-            ("north_m", file.initial.eta.north_m),
-            ("east_m", file.initial.eta.east_m),
-            ("down_m", file.initial.eta.down_m),
-            ("roll_deg", file.initial.eta.roll_deg),
-            ("pitch_deg", file.initial.eta.pitch_deg),
-            ("yaw_deg", file.initial.eta.yaw_deg),
+        let (eta, nu) = (&file.initial.eta, &file.initial.nu);
+        for (k, v, range) in [
+            ("eta.north_m", eta.north_m, &lim::POSITION_M),
+            ("eta.east_m", eta.east_m, &lim::POSITION_M),
+            ("eta.down_m", eta.down_m, &lim::DEPTH_M),
+            ("eta.roll_deg", eta.roll_deg, &lim::ROLL_DEG),
+            ("eta.pitch_deg", eta.pitch_deg, &lim::ROLL_DEG),
+            ("eta.yaw_deg", eta.yaw_deg, &lim::YAW_DEG),
+            ("nu.u_mps", nu.u_mps, &lim::SPEED_MPS),
+            ("nu.v_mps", nu.v_mps, &lim::SPEED_MPS),
+            ("nu.w_mps", nu.w_mps, &lim::SPEED_MPS),
+            ("nu.p_deg_s", nu.p_deg_s, &lim::RATE_DEG_S),
+            ("nu.q_deg_s", nu.q_deg_s, &lim::RATE_DEG_S),
+            ("nu.r_deg_s", nu.r_deg_s, &lim::RATE_DEG_S),
         ] {
-            if !v.is_finite() {
-                return Err(err(
-                    &format!("initial.eta.{k}"),
-                    "expected a finite number".into(),
-                ));
-            }
+            within(&format!("initial.{k}"), v, range)?;
         }
         if file.initial.eta.pitch_deg.abs() >= 90.0 {
             return Err(err(
@@ -418,14 +425,50 @@ impl Scenario {
                 "expected |pitch| < 90 deg (zyx Euler angles)".into(),
             ));
         }
-        for name in file.initial.thruster_speed.keys() {
-            index(&format!("initial.thruster_speed.{name}"), name)?;
+        // A shaft speed command beyond its thruster's range is saturated to it (as a ROS
+        // command is), but must be a shaft speed at all.
+        let speed = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
+            Ok((
+                index(path, name)?,
+                within(path, v, &lim::SHAFT_SPEED_RAD_S)?,
+            ))
+        };
+        for (name, &v) in &file.initial.thruster_speed {
+            speed(&format!("initial.thruster_speed.{name}"), name, v)?;
         }
-        for name in file.commands.thruster_speed.keys() {
-            index(&format!("commands.thruster_speed.{name}"), name)?;
+        for (name, &v) in &file.commands.thruster_speed {
+            speed(&format!("commands.thruster_speed.{name}"), name, v)?;
         }
-        for name in file.commands.thruster_angle_deg.keys() {
-            index(&format!("commands.thruster_angle_deg.{name}"), name)?;
+        for (name, &v) in &file.commands.thruster_angle_deg {
+            let path = format!("commands.thruster_angle_deg.{name}");
+            index(&path, name)?;
+            within(&path, v, &lim::ANGLE_COMMAND_DEG)?;
+        }
+        // A direct tau within the vessel's tau_max.
+        let tau_max = vessel.tau_max;
+        let tau_ok = |path: &str, tau: &TauConfig| -> Result<(), ConfigError> {
+            for (i, (k, v)) in [
+                ("x_n", tau.x_n),
+                ("y_n", tau.y_n),
+                ("z_n", tau.z_n),
+                ("k_nm", tau.k_nm),
+                ("m_nm", tau.m_nm),
+                ("n_nm", tau.n_nm),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let range = Range::symmetric(
+                    tau_max[i],
+                    if i < 3 { "N" } else { "N m" },
+                    "the vessel's tau_max",
+                );
+                within(&format!("{path}.{k}"), v, &range)?;
+            }
+            Ok(())
+        };
+        if let Some(t) = &file.commands.tau {
+            tau_ok("commands.tau", t)?;
         }
         let fin_names = vessel.fin_names();
         let fin_index = |path: &str, name: &str| -> Result<usize, ConfigError> {
@@ -436,12 +479,15 @@ impl Scenario {
                 )
             })
         };
+        // A deflection command beyond its fin's limit is saturated to it, as a ROS one.
+        let fin_angle = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
+            Ok((
+                fin_index(path, name)?,
+                within(path, v, &lim::ANGLE_COMMAND_DEG)?,
+            ))
+        };
         for (name, &v) in &file.commands.fin_angle_deg {
-            let path = format!("commands.fin_angle_deg.{name}");
-            fin_index(&path, name)?;
-            if !v.is_finite() {
-                return Err(err(&path, "expected a finite angle, degrees".into()));
-            }
+            fin_angle(&format!("commands.fin_angle_deg.{name}"), name, v)?;
         }
 
         // Environment: keep the raw section so timeline events can replace sub-sections.
@@ -463,6 +509,10 @@ impl Scenario {
                     format!("expected a time >= 0, got {}", ev.at_s),
                 ));
             }
+            within(&format!("{p}.at_s"), ev.at_s, &lim::DURATION_S)?;
+            if let Some(t) = &ev.tau {
+                tau_ok(&format!("{p}.tau"), t)?;
+            }
             let mut e = TimelineEvent {
                 at_s: ev.at_s,
                 thruster_speed: Vec::new(),
@@ -476,38 +526,37 @@ impl Scenario {
                 key_path: p.clone(),
             };
             for (name, &v) in &ev.thruster_speed {
-                let path = format!("{p}.thruster_speed.{name}");
-                let j = index(&path, name)?;
-                if !v.is_finite() {
-                    return Err(err(&path, "expected a finite speed, rad/s".into()));
-                }
-                e.thruster_speed.push((j, v));
+                e.thruster_speed
+                    .push(speed(&format!("{p}.thruster_speed.{name}"), name, v)?);
             }
             // Angles by name, degrees -> (index, rad).
             let angles = |key: &str,
                           by_name: &BTreeMap<String, f64>,
-                          find: &dyn Fn(&str, &str) -> Result<usize, ConfigError>|
+                          find: NamedValue|
              -> Result<Vec<(usize, f64)>, ConfigError> {
                 let mut out = Vec::with_capacity(by_name.len());
                 for (name, &v) in by_name {
                     let path = format!("{p}.{key}.{name}");
-                    let j = find(&path, name)?;
-                    if !v.is_finite() {
-                        return Err(err(&path, "expected a finite angle, degrees".into()));
-                    }
+                    let (j, v) = find(&path, name, v)?;
                     out.push((j, v.to_radians()));
                 }
                 Ok(out)
             };
-            e.thruster_angle_rad = angles("thruster_angle_deg", &ev.thruster_angle_deg, &index)?;
-            e.fin_angle_rad = angles("fin_angle_deg", &ev.fin_angle_deg, &fin_index)?;
+            let azimuth = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
+                Ok((
+                    index(path, name)?,
+                    within(path, v, &lim::ANGLE_COMMAND_DEG)?,
+                ))
+            };
+            e.thruster_angle_rad = angles("thruster_angle_deg", &ev.thruster_angle_deg, &azimuth)?;
+            e.fin_angle_rad = angles("fin_angle_deg", &ev.fin_angle_deg, &fin_angle)?;
             if let Some(w) = &ev.wrench {
-                if !(w.duration_s.is_finite() && w.duration_s > 0.0) {
-                    return Err(err(
-                        &format!("{p}.wrench.duration_s"),
-                        format!("expected > 0, got {}", w.duration_s),
-                    ));
-                }
+                within(
+                    &format!("{p}.wrench.duration_s"),
+                    w.duration_s,
+                    &lim::DURATION_S,
+                )?;
+                tau_ok(&format!("{p}.wrench.tau"), &w.tau)?;
                 e.wrench = Some((w.tau.to_vector(), w.duration_s));
             }
             for (k, name) in ev.fail_thrusters.iter().enumerate() {
@@ -574,8 +623,22 @@ impl Scenario {
             base_dir: base_dir.to_path_buf(),
             raos,
         };
-        // Fail early on an environment the environment builder refuses.
+        // Fail early on an environment the environment builder refuses, the scenario's
+        // and each one a timeline event leaves in force (errors named at the event).
         scenario.build_environment(&scenario.environment)?;
+        let mut in_force = scenario.environment.clone();
+        for ev in &scenario.timeline {
+            if let Some(change) = &ev.environment {
+                in_force = change.applied_to(&in_force);
+                scenario.build_environment(&in_force).map_err(|e| {
+                    let key = e
+                        .key_path
+                        .strip_prefix("environment.")
+                        .unwrap_or(&e.key_path);
+                    ConfigError::at(origin, text, &format!("{}.{key}", ev.key_path), e.message)
+                })?;
+            }
+        }
         Ok(scenario)
     }
 
@@ -737,6 +800,9 @@ impl Scenario {
         Ok(sim)
     }
 }
+
+/// Resolves a command by actuator name and checks its value: (index, value).
+type NamedValue<'a> = &'a dyn Fn(&str, &str, f64) -> Result<(usize, f64), ConfigError>;
 
 /// `vessel: NAME` is a catalogue vessel; anything else a path from the scenario's folder.
 fn resolve_vessel(

@@ -59,6 +59,7 @@ use serde::Deserialize;
 
 use super::environment::{VesselCurrentLoadConfig, VesselWindConfig};
 use super::error::{join_path, parse_value, parse_yaml};
+use super::limits::{self as lim, Range};
 use super::rao_files::VesselWaveConfig;
 use super::ConfigError;
 use crate::model::fins::Fin;
@@ -131,6 +132,22 @@ pub struct VesselConfig {
     /// as this load instead of through the relative velocity nu_r.
     #[serde(default)]
     pub current_load: Option<VesselCurrentLoadConfig>,
+    /// The largest direct tau (ROS `cmd_wrench`, the scenario's `tau`) per component, BODY
+    /// at CO; a component not given is the vessel's own scale (`default_tau_max`).
+    #[serde(default)]
+    pub tau_max: Option<TauMaxConfig>,
+}
+
+/// `tau_max:` of a vessel file: |tau_i| <= the value, N and N m.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TauMaxConfig {
+    pub x_n: Option<f64>,
+    pub y_n: Option<f64>,
+    pub z_n: Option<f64>,
+    pub k_nm: Option<f64>,
+    pub m_nm: Option<f64>,
+    pub n_nm: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -336,6 +353,8 @@ pub struct LoadedVessel {
     pub vessel: Vessel,
     pub thrusters: Vec<Thruster>,
     pub fins: Vec<Fin>,
+    /// |tau_i| <= tau_max_i for a direct tau command, BODY at CO, N and N m.
+    pub tau_max: Vector6,
     /// The file name (or `<catalogue otter>`) for errors.
     pub origin: String,
     /// Its YAML text, for error lines.
@@ -410,13 +429,6 @@ impl VesselConfig {
     ) -> Result<LoadedVessel, ConfigError> {
         let err =
             |path: &str, msg: String| ConfigError::at(origin, text, &join_path(prefix, path), msg);
-        let positive = |path: &str, v: f64| -> Result<f64, ConfigError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(err(path, format!("expected a finite number > 0, got {v}")))
-            }
-        };
         let finite3 = |path: &str, v: [f64; 3]| -> Result<Vector3, ConfigError> {
             if v.iter().all(|x| x.is_finite()) {
                 Ok(Vector3::new(v[0], v[1], v[2]))
@@ -424,13 +436,28 @@ impl VesselConfig {
                 Err(err(path, format!("expected 3 finite numbers, got {v:?}")))
             }
         };
-        let rho = positive("water_density_kg_m3", self.water_density_kg_m3)?;
-        let g = positive("gravity_mps2", self.gravity_mps2)?;
+        let within = |path: &str, v: f64, range: &Range| -> Result<f64, ConfigError> {
+            range.check(v).map_err(|m| err(path, m))
+        };
+        // A position on the craft, from CO.
+        let offset3 = |path: &str, v: [f64; 3]| -> Result<Vector3, ConfigError> {
+            let p = finite3(path, v)?;
+            if let Some(x) = p.iter().find(|x| lim::OFFSET_M.check(**x).is_err()) {
+                return Err(err(path, lim::OFFSET_M.check(*x).unwrap_err()));
+            }
+            Ok(p)
+        };
+        let rho = within(
+            "water_density_kg_m3",
+            self.water_density_kg_m3,
+            &lim::WATER_DENSITY_KG_M3,
+        )?;
+        let g = within("gravity_mps2", self.gravity_mps2, &lim::GRAVITY_MPS2)?;
 
         // Rigid body.
         let rb = &self.rigid_body;
-        let mass = positive("rigid_body.mass_kg", rb.mass_kg)?;
-        let cg = finite3("rigid_body.cg_m", rb.cg_m)?;
+        let mass = within("rigid_body.mass_kg", rb.mass_kg, &lim::MASS_KG)?;
+        let cg = offset3("rigid_body.cg_m", rb.cg_m)?;
         let inertia: Matrix3 =
             matrix_n::<3>(&rb.inertia_kg_m2).map_err(|m| err("rigid_body.inertia_kg_m2", m))?;
         check_symmetric(&inertia).map_err(|m| err("rigid_body.inertia_kg_m2", m))?;
@@ -448,6 +475,18 @@ impl VesselConfig {
             CoriolisKind::LinearVelocityIndependent => CoriolisForm::LinearVelocityIndependent,
             CoriolisKind::Lagrangian => CoriolisForm::Lagrangian,
         };
+        for i in 0..3 {
+            // The radius of gyration sqrt(I_ii / m) is a length of the craft.
+            within(
+                &format!("rigid_body.inertia_kg_m2[{i}][{i}]"),
+                (inertia[(i, i)] / mass).sqrt(),
+                &lim::RADIUS_OF_GYRATION_M,
+            )
+            .map_err(|e| ConfigError {
+                message: format!("radius of gyration sqrt(I/m): {}", e.message),
+                ..e
+            })?;
+        }
         let rigid_body = RigidBody::new(mass, cg, inertia, about, form);
         if nalgebra::Cholesky::new(rigid_body.m_rb).is_none() {
             return Err(err(
@@ -474,6 +513,20 @@ impl VesselConfig {
                 ))
             }
         };
+
+        for i in 0..6 {
+            let scale = rigid_body.m_rb[(i, i)];
+            if m_a[(i, i)].abs() > 100.0 * scale {
+                return Err(err(
+                    "added_mass",
+                    format!(
+                        "expected |M_A[{i}][{i}]| <= 100 M_RB[{i}][{i}] = {} (a hull's added mass is of the order of its own mass or inertia), got {}",
+                        100.0 * scale,
+                        m_a[(i, i)]
+                    ),
+                ));
+            }
+        }
 
         // Damping.
         let d = &self.damping;
@@ -516,19 +569,13 @@ impl VesselConfig {
             None => None,
             Some(cf) => {
                 let p = "damping.cross_flow";
-                let length = positive(&format!("{p}.length_m"), cf.length_m)?;
-                let draft = positive(&format!("{p}.draft_m"), cf.draft_m)?;
+                let length = within(&format!("{p}.length_m"), cf.length_m, &lim::LENGTH_M)?;
+                let draft = within(&format!("{p}.draft_m"), cf.draft_m, &lim::DRAFT_M)?;
                 let cd = match (cf.cd_2d, cf.beam_m) {
-                    (Some(cd), None) => {
-                        if !(cd.is_finite() && cd >= 0.0) {
-                            return Err(err(
-                                &format!("{p}.cd_2d"),
-                                format!("expected >= 0, got {cd}"),
-                            ));
-                        }
-                        cd
+                    (Some(cd), None) => within(&format!("{p}.cd_2d"), cd, &lim::DRAG_COEFFICIENT)?,
+                    (None, Some(b)) => {
+                        hoerner_cd_2d(within(&format!("{p}.beam_m"), b, &lim::BEAM_M)?, draft)
                     }
-                    (None, Some(b)) => hoerner_cd_2d(positive(&format!("{p}.beam_m"), b)?, draft),
                     _ => {
                         return Err(err(
                             p,
@@ -543,7 +590,11 @@ impl VesselConfig {
                     ));
                 }
                 let rho_cf = match cf.water_density_kg_m3 {
-                    Some(r) => positive(&format!("{p}.water_density_kg_m3"), r)?,
+                    Some(r) => within(
+                        &format!("{p}.water_density_kg_m3"),
+                        r,
+                        &lim::WATER_DENSITY_KG_M3,
+                    )?,
                     None => rho,
                 };
                 let rule = match cf.rule {
@@ -589,23 +640,24 @@ impl VesselConfig {
                                 err(p, format!("missing `{name}` (or give `matrix`: 6x6 G)"))
                             })
                         };
-                        let awp = positive(
+                        let awp = within(
                             &format!("{p}.waterplane_area_m2"),
                             need("waterplane_area_m2", s.waterplane_area_m2)?,
+                            &lim::AREA_M2,
                         )?;
-                        let disp = positive(
+                        let disp = within(
                             &format!("{p}.displacement_m3"),
                             need("displacement_m3", s.displacement_m3)?,
+                            &lim::VOLUME_M3,
                         )?;
                         let gmt = need("gm_t_m", s.gm_t_m)?;
                         let gml = need("gm_l_m", s.gm_l_m)?;
-                        for (k, v) in [("gm_t_m", gmt), ("gm_l_m", gml), ("lcf_m", s.lcf_m)] {
-                            if !v.is_finite() {
-                                return Err(err(
-                                    &format!("{p}.{k}"),
-                                    format!("expected a finite number, got {v}"),
-                                ));
-                            }
+                        for (k, v, range) in [
+                            ("gm_t_m", gmt, &lim::METACENTRIC_HEIGHT_M),
+                            ("gm_l_m", gml, &lim::METACENTRIC_HEIGHT_M),
+                            ("lcf_m", s.lcf_m, &lim::OFFSET_M),
+                        ] {
+                            within(&format!("{p}.{k}"), v, range)?;
                         }
                         Restoring::surface_from_hydrostatics(rho, g, awp, disp, gmt, gml, s.lcf_m)
                     }
@@ -614,12 +666,14 @@ impl VesselConfig {
             (None, Some(u)) => {
                 let p = "restoring.underwater";
                 let weight = match u.weight_n {
-                    Some(w) => positive(&format!("{p}.weight_n"), w)?,
+                    Some(w) => within(&format!("{p}.weight_n"), w, &lim::FORCE_N)?,
                     None => mass * g,
                 };
                 let buoyancy = match (u.buoyancy_n, u.displaced_volume_m3) {
-                    (Some(b), None) => positive(&format!("{p}.buoyancy_n"), b)?,
-                    (None, Some(v)) => rho * g * positive(&format!("{p}.displaced_volume_m3"), v)?,
+                    (Some(b), None) => within(&format!("{p}.buoyancy_n"), b, &lim::FORCE_N)?,
+                    (None, Some(v)) => {
+                        rho * g * within(&format!("{p}.displaced_volume_m3"), v, &lim::VOLUME_M3)?
+                    }
                     (None, None) => weight,
                     _ => {
                         return Err(err(
@@ -632,7 +686,7 @@ impl VesselConfig {
                     weight_n: weight,
                     buoyancy_n: buoyancy,
                     r_g_m: cg,
-                    r_b_m: finite3(&format!("{p}.cb_m"), u.cb_m)?,
+                    r_b_m: offset3(&format!("{p}.cb_m"), u.cb_m)?,
                 }
             }
             (None, None) => Restoring::None,
@@ -646,8 +700,8 @@ impl VesselConfig {
         let mut extra = ExtraWeights::default();
         for (i, w) in r.extra_weights.iter().enumerate() {
             let p = format!("restoring.extra_weights[{i}]");
-            let m = positive(&format!("{p}.mass_kg"), w.mass_kg)?;
-            let pos = finite3(&format!("{p}.position_m"), w.position_m)?;
+            let m = within(&format!("{p}.mass_kg"), w.mass_kg, &lim::MASS_KG)?;
+            let pos = offset3(&format!("{p}.position_m"), w.position_m)?;
             extra.weight_n += m * g;
             extra.first_moment_nm += m * g * pos;
         }
@@ -683,7 +737,7 @@ impl VesselConfig {
             let p = format!("thrusters[{i}]");
             let before = self.thrusters[..i].iter().map(|o| o.name.as_str());
             check_name("thruster", &t.name, before).map_err(|m| err(&format!("{p}.name"), m))?;
-            let position = finite3(&format!("{p}.position_m"), t.position_m)?;
+            let position = offset3(&format!("{p}.position_m"), t.position_m)?;
             let orientation = match (&t.direction, &t.azimuth) {
                 (Some(dir), None) => {
                     let d = finite3(&format!("{p}.direction"), *dir)?;
@@ -698,18 +752,23 @@ impl VesselConfig {
                     }
                 }
                 (None, Some(az)) => {
-                    let rate = positive(
+                    let rate = within(
                         &format!("{p}.azimuth.rate_limit_deg_s"),
                         az.rate_limit_deg_s,
+                        &lim::AZIMUTH_RATE_DEG_S,
                     )?;
                     let range = match az.range_deg {
-                        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                        Some([lo, hi])
+                            if lo < hi
+                                && lim::AZIMUTH_RANGE_DEG.check(lo).is_ok()
+                                && lim::AZIMUTH_RANGE_DEG.check(hi).is_ok() =>
+                        {
                             Some((lo.to_radians(), hi.to_radians()))
                         }
                         Some(v) => {
                             return Err(err(
                                 &format!("{p}.azimuth.range_deg"),
-                                format!("expected [min, max] with min < max, got {v:?}"),
+                                format!("expected [min, max] with min < max, both in [-720, 720] deg, got {v:?}"),
                             ))
                         }
                         None => None,
@@ -744,17 +803,42 @@ impl VesselConfig {
                     if s.windows(2).any(|w| w[1] <= w[0]) || s.iter().chain(f).any(|x| !x.is_finite()) {
                         return Err(err(&format!("{pt}.speed"), "expected finite, strictly increasing speeds".into()));
                     }
+                    for (k, x) in s.iter().enumerate() {
+                        within(&format!("{pt}.speed[{k}]"), *x, &lim::SHAFT_SPEED_RAD_S)?;
+                    }
+                    for (k, x) in f.iter().enumerate() {
+                        within(&format!("{pt}.thrust_n[{k}]"), x.abs(), &lim::THRUST_N)?;
+                    }
                     ThrustCurve::Table { speed: s.clone(), thrust_n: f.clone() }
                 }
                 _ => {
                     return Err(err(&pt, "expected `k_ahead` and `k_astern` (f = K n|n|), or a table `speed` + `thrust_n`".into()))
                 }
             };
-            if !(t.time_constant_s.is_finite() && t.time_constant_s >= 0.0) {
-                return Err(err(
-                    &format!("{p}.time_constant_s"),
-                    format!("expected >= 0, got {}", t.time_constant_s),
-                ));
+            within(
+                &format!("{p}.time_constant_s"),
+                t.time_constant_s,
+                &lim::TIME_CONSTANT_S,
+            )?;
+            within(
+                &format!("{p}.speed_min"),
+                t.speed_min,
+                &lim::SHAFT_SPEED_RAD_S,
+            )?;
+            within(
+                &format!("{p}.speed_max"),
+                t.speed_max,
+                &lim::SHAFT_SPEED_RAD_S,
+            )?;
+            if let ThrustCurve::Quadratic { k_ahead, k_astern } = &curve {
+                let peak =
+                    (k_ahead * t.speed_max * t.speed_max).max(k_astern * t.speed_min * t.speed_min);
+                within(&format!("{pt}.k_ahead"), peak, &lim::THRUST_N).map_err(|e| {
+                    ConfigError {
+                        message: format!("thrust at the speed limits K n|n|: {}", e.message),
+                        ..e
+                    }
+                })?;
             }
             if !(t.speed_min.is_finite()
                 && t.speed_max.is_finite()
@@ -812,23 +896,26 @@ impl VesselConfig {
                     ),
                 ));
             }
-            let area = positive(&format!("{p}.area_m2"), f.area_m2)?;
-            let slope = positive(&format!("{p}.lift_slope_per_rad"), f.lift_slope_per_rad)?;
+            let area = within(&format!("{p}.area_m2"), f.area_m2, &lim::AREA_M2)?;
+            let slope = within(
+                &format!("{p}.lift_slope_per_rad"),
+                f.lift_slope_per_rad,
+                &lim::LIFT_SLOPE_PER_RAD,
+            )?;
             if !(f.max_angle_deg.is_finite() && f.max_angle_deg > 0.0 && f.max_angle_deg <= 90.0) {
                 return Err(err(
                     &format!("{p}.max_angle_deg"),
                     format!("expected 0 < max_angle_deg <= 90, got {}", f.max_angle_deg),
                 ));
             }
-            if !(f.time_constant_s.is_finite() && f.time_constant_s >= 0.0) {
-                return Err(err(
-                    &format!("{p}.time_constant_s"),
-                    format!("expected >= 0, got {}", f.time_constant_s),
-                ));
-            }
+            within(
+                &format!("{p}.time_constant_s"),
+                f.time_constant_s,
+                &lim::TIME_CONSTANT_S,
+            )?;
             fins.push(Fin {
                 name: f.name.clone(),
-                position_m: finite3(&format!("{p}.position_m"), f.position_m)?,
+                position_m: offset3(&format!("{p}.position_m"), f.position_m)?,
                 span_axis: span,
                 lift_direction: lift,
                 lift_coefficient: 0.5 * rho * area * slope,
@@ -837,17 +924,74 @@ impl VesselConfig {
             });
         }
 
+        let derived = default_tau_max(&vessel, g, &thrusters, &fins);
+        let mut tau_max = derived;
+        if let Some(t) = &self.tau_max {
+            for (i, (key, v)) in [
+                ("x_n", t.x_n),
+                ("y_n", t.y_n),
+                ("z_n", t.z_n),
+                ("k_nm", t.k_nm),
+                ("m_nm", t.m_nm),
+                ("n_nm", t.n_nm),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                if let Some(v) = v {
+                    let range = if i < 3 {
+                        &lim::TAU_MAX_FORCE_N
+                    } else {
+                        &lim::TAU_MAX_MOMENT_NM
+                    };
+                    tau_max[i] = within(&format!("tau_max.{key}"), v, range)?;
+                }
+            }
+        }
+
         Ok(LoadedVessel {
             config: self,
             vessel,
             thrusters,
             fins,
+            tau_max,
             origin: origin.to_string(),
             text: text.to_string(),
             prefix: prefix.to_string(),
             base_dir: base_dir.to_path_buf(),
         })
     }
+}
+
+/// The default limit of a direct tau: a force F = max(weight, every thruster at full
+/// thrust together) on each axis, and F times the craft's length L on each moment axis,
+/// L the longest of the uniform rod with the craft's largest moment of inertia
+/// (sqrt(12 I / m)) and twice the farthest thruster or fin from CO. No actuator of a real
+/// craft exceeds either, and a command at the limit stays far from overflow.
+pub fn default_tau_max(vessel: &Vessel, g: f64, thrusters: &[Thruster], fins: &[Fin]) -> Vector6 {
+    let m_rb = &vessel.rigid_body.m_rb;
+    let mass = m_rb[(0, 0)];
+    let full_thrust: f64 = thrusters
+        .iter()
+        .map(|t| match &t.curve {
+            ThrustCurve::Quadratic { k_ahead, k_astern } => {
+                (k_ahead * t.speed_max * t.speed_max).max(k_astern * t.speed_min * t.speed_min)
+            }
+            ThrustCurve::Table { thrust_n, .. } => {
+                thrust_n.iter().fold(0.0, |a: f64, f| a.max(f.abs()))
+            }
+        })
+        .sum();
+    let force = (mass * g).max(full_thrust);
+    let rod = (3..6).fold(0.0, |a: f64, i| a.max((12.0 * m_rb[(i, i)] / mass).sqrt()));
+    let reach = thrusters
+        .iter()
+        .map(|t| t.position_m.norm())
+        .chain(fins.iter().map(|f| f.position_m.norm()))
+        .fold(0.0, f64::max);
+    let length = rod.max(2.0 * reach);
+    let moment = force * length;
+    Vector6::new(force, force, force, moment, moment, moment)
 }
 
 /// A thruster's or fin's name: non-empty, and not one of the names `before` it (its topics

@@ -308,6 +308,21 @@ impl Simulator {
         self.epoch_s = time_s;
         self.steps = 0;
     }
+    /// After a failed step (`SimError`, the state left as it was): let the step's time pass
+    /// with the craft held at its last finite pose at rest (nu, nu_dot, shaft speeds and
+    /// thrust zero), so that the clock goes on and the next step starts from a state that
+    /// is finite and still, whatever velocity led to the fault.
+    pub fn hold_at_rest(&mut self) {
+        self.steps += 1;
+        self.state.time_s = self.epoch_s + self.steps as f64 * self.step_s;
+        self.state.nu.fill(0.0);
+        self.state.nu_dot.fill(0.0);
+        for t in &mut self.state.thrusters {
+            t.speed = 0.0;
+            t.thrust_n = 0.0;
+        }
+    }
+
     /// Back to the initial eta, nu and actuator states; time is kept (clocks stay monotonic).
     pub fn reset_state(&mut self) {
         let t = self.state.time_s;

@@ -55,6 +55,9 @@ pub trait SimHost: Send {
     /// parameters set stay).
     fn reset(&mut self) -> Result<(), String>;
     fn thrusters(&self) -> Vec<ThrusterInfo>;
+    /// What ROS commands are saturated to: the vessel's `tau_max`, thruster speed ranges
+    /// and fin deflection limits.
+    fn command_limits(&self) -> super::commands::CommandLimits;
     fn fins(&self) -> Vec<FinInfo>;
     /// The settable parameters (dotted names) with their current values.
     fn parameters(&self) -> Vec<(String, ParameterValue)>;

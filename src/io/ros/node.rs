@@ -24,7 +24,7 @@ use ros2_client::{
 use serde::Serialize;
 
 use super::args::RosArgs;
-use super::commands::{parse_label_stamp, Shared};
+use super::commands::{self, parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
 use super::host::{FinInfo, SimHost, ThrusterInfo};
@@ -394,6 +394,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     // --- commands -------------------------------------------------------------------
     let fins = host.fins();
     let shared = Shared::new(thrusters.len(), fins.len());
+    shared.set_limits(host.command_limits());
     let n = thrusters.len();
     let azimuth_idx: Vec<usize> = thrusters
         .iter()
@@ -421,14 +422,14 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                     match r {
                         Ok(($m, _info)) => {
                             let (valid, stamp, apply): (
-                                bool,
+                                super::commands::Verdict,
                                 Option<i64>,
                                 Box<dyn FnOnce(&mut super::commands::Inbox) + Send>,
                             ) = $body;
                             shared.offer(valid, stamp, apply);
                         }
                         // Undecodable samples are dropped commands too.
-                        Err(_) => shared.drop_one(),
+                        Err(_) => shared.drop_undecodable(),
                     }
                 }
             });
@@ -437,7 +438,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     subscribe!(Wrench, "cmd_wrench", |m| {
         let tau = frames.tau_in(&m.force, &m.torque);
         (
-            m.is_finite(),
+            commands::finite(tau.as_slice()),
             None,
             Box::new(move |c| c.commands.tau_body = tau),
         )
@@ -445,7 +446,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     subscribe!(WrenchStamped, "cmd_wrench_stamped", |m| {
         let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
         (
-            m.wrench.is_finite(),
+            commands::finite(tau.as_slice()),
             Some(m.header.stamp.to_nanos()),
             Box::new(move |c| c.commands.tau_body = tau),
         )
@@ -453,8 +454,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     let az_for_array = azimuth_idx.clone();
     subscribe!(Float64MultiArray, "thrusters/cmd", |m| {
         // n speeds, optionally followed by one angle per azimuth thruster (file order).
-        let ok_len = m.data.len() == n || m.data.len() == n + az_for_array.len();
-        let valid = ok_len && m.data.iter().all(|v| v.is_finite());
+        let valid = commands::array(&m.data, &[n, n + az_for_array.len()]);
         let stamp = array_stamp(&m);
         let data = m.data;
         let az = az_for_array.clone();
@@ -477,7 +477,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         subscribe!(Float64, format!("thrusters/{}/cmd", t.name), |m| {
             let v = m.data;
             (
-                v.is_finite(),
+                commands::finite(&[v]),
                 None,
                 Box::new(move |c| {
                     c.commands.thruster_speed[i] = v;
@@ -489,7 +489,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
             subscribe!(Float64, format!("thrusters/{}/angle", t.name), |m| {
                 let v = frames.azimuth_in(m.data);
                 (
-                    v.is_finite(),
+                    commands::finite(&[v]),
                     None,
                     Box::new(move |c| {
                         c.commands.thruster_angle_rad[i] = v;
@@ -504,7 +504,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     // in ENU/FLU and NED/FRD: a deflection is the fin's own coordinate, not a frame's).
     let n_fins = fins.len();
     subscribe!(Float64MultiArray, "fins/cmd", |m| {
-        let valid = m.data.len() == n_fins && m.data.iter().all(|v| v.is_finite());
+        let valid = commands::array(&m.data, &[n_fins]);
         let stamp = array_stamp(&m);
         let data = m.data;
         (
@@ -520,7 +520,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         subscribe!(Float64, format!("fins/{}/cmd", f.name), |m| {
             let v = m.data;
             (
-                v.is_finite(),
+                commands::finite(&[v]),
                 None,
                 Box::new(move |c| {
                     c.commands.fin_angle_rad[i] = v;
@@ -1240,6 +1240,12 @@ struct Stats {
     jitter: Jitter,
     /// Longest physics step of one tick, us.
     max_step_us: f64,
+    /// Ticks whose step failed (non-finite state), the newest cause, whether one failed
+    /// since the last /diagnostics report, and whether that report is still to be sent.
+    faults: u64,
+    last_fault: Option<String>,
+    fault_in_window: bool,
+    fault_unreported: bool,
 }
 
 impl Loop {
@@ -1423,7 +1429,7 @@ impl Loop {
                     fault.as_deref(),
                 );
             }
-            if (paused || fault.is_some()) && !step_once {
+            if paused && !step_once {
                 // Wait for a request (or the stop signal) without spinning.
                 match self.ctl_rx.recv_timeout(Duration::from_millis(50)) {
                     Ok(c) => self.handle(
@@ -1498,6 +1504,20 @@ impl Loop {
                 &mut fault,
                 &mut last_published_stamp,
             );
+            if stats.fault_unreported {
+                // A fault is on /diagnostics at once, at ERROR, not at the next second.
+                self.publish_diagnostics(
+                    &mut stats,
+                    &mut last_diag,
+                    tick,
+                    step_s,
+                    epoch_ns,
+                    step_ns,
+                    paused,
+                    watchdog_tripped,
+                    fault.as_deref(),
+                );
+            }
             // A `~/step` shows the state it reached (/clock included) even between
             // publishing ticks: a user stepping a paused run sees every step.
             if stepped && tick > before && !tick.is_multiple_of(self.plan.publish_every) {
@@ -1516,7 +1536,7 @@ impl Loop {
             stats.overruns, p50, p99, max, self.failures.load(Ordering::Relaxed), stats.lockstep_timeouts, stats.watchdog_trips,
             stats.max_step_us, f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
         );
-        match fault {
+        match stats.last_fault {
             Some(f) if self.settings.duration_s.is_some() => Err(f),
             _ => Ok(()),
         }
@@ -1574,13 +1594,32 @@ impl Loop {
             }
         };
         let t_step = Instant::now();
-        if let Err(e) = self
+        match self
             .host
             .step(&commands.0, &commands.1, &commands.2, &commands.3)
         {
-            error!("simulation fault, paused: {e}");
-            *fault = Some(e.to_string());
-            return;
+            Err(e) => {
+                // Recovery: the host held the last finite pose at rest over this tick; the
+                // ROS commands (the likely cause) are cleared; the clock and the
+                // publications go on, and the next tick steps again from there.
+                let cause = format!(
+                    "simulation fault: {e}; held at the last finite pose at rest, ROS commands cleared"
+                );
+                if fault.is_none() {
+                    error!("{cause}");
+                }
+                self.shared.inbox.0.lock().unwrap().clear_commands();
+                stats.faults += 1;
+                stats.fault_unreported |= fault.is_none();
+                stats.fault_in_window = true;
+                stats.last_fault = Some(cause.clone());
+                *fault = Some(cause);
+            }
+            Ok(()) => {
+                if fault.take().is_some() {
+                    info!("simulation stepping again after a fault");
+                }
+            }
         }
         stats.max_step_us = stats.max_step_us.max(t_step.elapsed().as_secs_f64() * 1e6);
         *tick += 1;
@@ -1721,8 +1760,18 @@ impl Loop {
         let age = g
             .last_rx_ns
             .map(|t| (tick as f64 * step_s) - t as f64 * 1e-9);
-        let (received, dropped) = (g.received, g.dropped);
+        let (received, dropped, counts) = (g.received, g.dropped, g.counts.clone());
         drop(g);
+        // A fault since the last report is reported at ERROR even if stepping went on.
+        let fault = fault.or(if stats.fault_in_window {
+            stats.last_fault.as_deref()
+        } else {
+            None
+        });
+        let (faults, last_fault) = (
+            stats.faults.to_string(),
+            stats.last_fault.clone().unwrap_or_else(|| "none".into()),
+        );
         let mode = if paused {
             "paused"
         } else {
@@ -1747,6 +1796,24 @@ impl Loop {
             ("tick_jitter_max_us", format!("{max:.1}")),
             ("commands_received", received.to_string()),
             ("commands_dropped", dropped.to_string()),
+            ("commands_dropped_non_finite", counts.non_finite.to_string()),
+            (
+                "commands_dropped_wrong_length",
+                counts.wrong_length.to_string(),
+            ),
+            (
+                "commands_dropped_undecodable",
+                counts.undecodable.to_string(),
+            ),
+            ("commands_saturated_tau", counts.saturated_tau.to_string()),
+            (
+                "commands_saturated_thruster_speed",
+                counts.saturated_thruster_speed.to_string(),
+            ),
+            (
+                "commands_saturated_fin_angle",
+                counts.saturated_fin_angle.to_string(),
+            ),
             (
                 "command_age_s",
                 age.map(|a| format!("{a:.3}"))
@@ -1774,6 +1841,8 @@ impl Loop {
                 ),
             ),
             ("realtime_priority", self.realtime.clone()),
+            ("faults", faults),
+            ("last_fault", last_fault),
         ];
         // Stamped with the last published tick, so that the stamp is a /clock value.
         let published = tick - tick % self.plan.publish_every;
@@ -1785,6 +1854,8 @@ impl Loop {
             warn,
         };
         self.send(OutMsg::Diagnostics(report.to_msg()));
+        stats.fault_in_window = false;
+        stats.fault_unreported = false;
         *last = (Instant::now(), tick);
     }
 }

@@ -9,6 +9,7 @@
 
 use ros2_client::ParameterValue;
 
+use super::commands::CommandLimits;
 use super::host::{FinInfo, SimHost, ThrusterInfo};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
@@ -75,7 +76,7 @@ impl SimHost for ScenarioHost {
         angle_set: &[bool],
         fin_set: &[bool],
     ) -> Result<(), SimError> {
-        for _ in 0..self.substeps {
+        for k in 0..self.substeps {
             let t = self.sim.time_s() - self.timeline_origin_s;
             match self.timeline.apply(
                 t,
@@ -108,7 +109,14 @@ impl SimHost for ScenarioHost {
                 &sc.fin_angle_rad,
                 fin_set,
             );
-            self.sim.step(&self.effective)?;
+            if let Err(e) = self.sim.step(&self.effective) {
+                // The rest of the tick passes with the craft held at its last finite pose.
+                self.sim.hold_at_rest();
+                for _ in (k + 1)..self.substeps {
+                    self.sim.hold_at_rest();
+                }
+                return Err(e);
+            }
         }
         Ok(())
     }
@@ -180,6 +188,19 @@ impl SimHost for ScenarioHost {
                 },
             })
             .collect()
+    }
+
+    fn command_limits(&self) -> CommandLimits {
+        CommandLimits {
+            tau_max: self.scenario.vessel.tau_max,
+            speed_range: self
+                .sim
+                .thrusters()
+                .iter()
+                .map(|t| (t.speed_min, t.speed_max))
+                .collect(),
+            fin_max_rad: self.sim.fins().iter().map(|f| f.max_angle_rad).collect(),
+        }
     }
 
     fn fins(&self) -> Vec<FinInfo> {

@@ -1,0 +1,30 @@
+# The Otter USV with the heading-and-speed autopilot (examples/otter_autopilot) in a
+# moderate sea with current: the closed-loop test's scenario and the tutorial's.
+# Lockstep: the simulator publishes tick k and integrates tick k+1 only when a command
+# stamped >= tick k arrives (thrusters/cmd with `stamp=<sec>.<nanosec>` in
+# layout.dim[0].label, or cmd_wrench_stamped): deterministic, as fast as the controller.
+simulation:
+  rate_hz: 100
+  mode: lockstep
+  real_time_factor: 1.0       # for mode faster_than_realtime
+  seed: 7
+  duration_s: 150
+  lockstep_timeout_s: 2.0    # then it goes on (counted); tick 0 is re-offered until the first answer
+ros:
+  namespace: /otter
+  publish_rate_hz: 20        # the controller's rate: it answers every published tick
+vessel: otter_consistent            # starts at rest at the origin, heading North
+environment:
+  waves:
+    spectrum: jonswap
+    hs_m: 1.25               # "moderate" (WMO sea state 4 starts at 1.25 m)
+    tp_s: 6.5
+    gamma: 3.3
+    direction_from_deg: 30.0
+    n_frequencies: 100
+  wind:
+    speed_mps: 8.0
+    direction_from_deg: 40.0
+  current:
+    speed_mps: 0.4
+    direction_to_deg: 135.0

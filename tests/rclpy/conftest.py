@@ -162,7 +162,8 @@ class SimNode:
 def _child_env(domain):
     env = dict(os.environ)
     env.update({"ROS_DOMAIN_ID": str(domain), "RUST_LOG": "warn,rustdds=error", "ROS_DISTRO": distro(),
-                "RMW_IMPLEMENTATION": "rmw_fastrtps_cpp", "PYTHONUNBUFFERED": "1"})
+                "RMW_IMPLEMENTATION": "rmw_fastrtps_cpp", "PYTHONUNBUFFERED": "1",
+                "PYTHONFAULTHANDLER": "1"})
     env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)
     env.pop("ROS_LOCALHOST_ONLY", None)
     return env
@@ -233,8 +234,13 @@ class ExampleNode:
         try:
             return self.proc.wait(timeout)
         except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+            # SIGABRT: faulthandler (PYTHONFAULTHANDLER) writes where it hung into the log.
+            self.proc.send_signal(signal.SIGABRT)
+            try:
+                self.proc.wait(3.0)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
             return None
 
 

@@ -4,13 +4,15 @@ launcher or `kill` sends) stop them at once with exit code 0 and no traceback.""
 import signal
 
 import pytest
+from rclpy.parameter_client import AsyncParameterClient
 
 from conftest import next_domain
 
+# path: (node name, a parameter and its value, as passed on the command line)
 NODES = {
-    "otter_autopilot/node.py": ("-r", "__ns:=/otter", "-p", "heading_deg:=60.0"),
-    "supply_dp/node.py": ("-r", "__ns:=/supply", "-p", "north_m:=1.0"),
-    "remus_autopilot/node.py": ("-r", "__ns:=/remus", "-p", "depth_m:=15.0"),
+    "otter_autopilot/node.py": ("/otter/otter_autopilot", "heading_deg", 60.0),
+    "supply_dp/node.py": ("/supply/supply_dp", "north_m", 1.0),
+    "remus_autopilot/node.py": ("/remus/remus_autopilot", "depth_m", 15.0),
 }
 
 
@@ -19,12 +21,16 @@ NODES = {
 def test_example_node_ends_cleanly_on_a_signal(ros, example, path, sig):
     domain = next_domain()
     peer = ros(domain, name="watcher")
-    proc = example(path, *NODES[path], domain=domain)
-    ns = NODES[path][1].split(":=")[1]
-    # Up and spinning: its odometry subscription is in the graph.
-    peer.spin_until(lambda: peer.node.count_subscribers(f"{ns}/odom") >= 1 or proc.proc.poll() is not None,
-                    timeout=20.0, what=f"{path} subscribed to {ns}/odom")
-    assert proc.proc.poll() is None, proc.log()
+    name, param, value = NODES[path]
+    ns = name.rsplit("/", 1)[0]
+    proc = example(path, "-r", f"__ns:={ns}", "-p", f"{param}:={value}", domain=domain)
+    # Spinning: it answers a parameter request (a signal between rclpy.init and the first wait
+    # of rclpy.spin can be lost inside rclpy, which no node code can help).
+    client = AsyncParameterClient(peer.node, name)
+    assert client.wait_for_services(timeout_sec=20.0), proc.log()
+    future = client.get_parameters([param])
+    peer.executor.spin_until_future_complete(future, timeout_sec=10.0)
+    assert future.result().values[0].double_value == value, proc.log()
     rc = proc.stop(sig, timeout=10.0)
     log = proc.log()
     assert rc == 0, f"{path} on {sig.name}: exit code {rc}\n{log}"

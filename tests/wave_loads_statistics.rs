@@ -63,6 +63,107 @@ fn sea(seed: u64, n_freq: usize, mean_to: f64, spread: &[f64]) -> Vec<WaveCompon
     out
 }
 
+/// The supply vessel's MSS JSON read here with serde_json alone (not the crate's reader):
+/// first-order force RAOs as Re/Im and mean drift, on the file's (omega, heading) grid.
+struct RawTables {
+    w_force: Vec<f64>,
+    w_drift: Vec<f64>,
+    headings: Vec<f64>,
+    /// [dof][i][j] -> (Re, Im), N/m.
+    force: Vec<Vec<Vec<(f64, f64)>>>,
+    /// [cell][i][j], N/m^2; cells 0, 1, 2 = surge, sway, yaw (MSS's order).
+    drift: Vec<Vec<Vec<f64>>>,
+}
+
+fn raw_tables() -> RawTables {
+    let text = std::fs::read_to_string(repo_config().join("raos/supply_mss_vessel.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let vec1 = |x: &serde_json::Value| -> Vec<f64> {
+        x.as_array()
+            .unwrap()
+            .iter()
+            .map(|y| y.as_f64().unwrap())
+            .collect()
+    };
+    let grid = |x: &serde_json::Value| -> Vec<Vec<f64>> {
+        x.as_array().unwrap().iter().map(&vec1).collect()
+    };
+    let force = (0..6)
+        .map(|d| {
+            let amp = grid(&v["forceRAO"]["amp"][d]);
+            let ph = grid(&v["forceRAO"]["phase"][d]);
+            amp.iter()
+                .zip(&ph)
+                .map(|(ra, rp)| {
+                    ra.iter()
+                        .zip(rp)
+                        .map(|(a, p)| (a * p.cos(), a * p.sin()))
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    RawTables {
+        w_force: vec1(&v["forceRAO"]["w"]),
+        w_drift: vec1(&v["driftfrc"]["w"]),
+        headings: vec1(&v["headings_rad"]),
+        force,
+        drift: (0..3).map(|c| grid(&v["driftfrc"]["amp"][c])).collect(),
+    }
+}
+
+/// Bilinear weights on the grid: linear in omega (end values held), linear in the heading
+/// on the file's uniform 0-350 deg grid, periodic.
+fn weights(w: &[f64], headings: &[f64], omega: f64, beta: f64) -> [(usize, usize, f64); 4] {
+    let (i, ti) = if omega <= w[0] {
+        (0, 0.0)
+    } else if omega >= w[w.len() - 1] {
+        (w.len() - 2, 1.0)
+    } else {
+        let i = w.iter().rposition(|x| *x <= omega).unwrap();
+        (i, (omega - w[i]) / (w[i + 1] - w[i]))
+    };
+    let step = 2.0 * PI / headings.len() as f64;
+    assert!((headings[1] - headings[0] - step).abs() < 1e-9);
+    let b = beta.rem_euclid(2.0 * PI) / step;
+    let j = (b.floor() as usize) % headings.len();
+    let tj = b - b.floor();
+    let j1 = (j + 1) % headings.len();
+    [
+        (i, j, (1.0 - ti) * (1.0 - tj)),
+        (i + 1, j, ti * (1.0 - tj)),
+        (i, j1, (1.0 - ti) * tj),
+        (i + 1, j1, ti * tj),
+    ]
+}
+
+impl RawTables {
+    /// Mean drift coefficient F2 (BODY, 6 DOF) at (omega, beta).
+    fn drift(&self, omega: f64, beta: f64) -> [f64; 6] {
+        let mut out = [0.0; 6];
+        for (i, j, wt) in weights(&self.w_drift, &self.headings, omega, beta) {
+            for (cell, dof) in [(0, 0), (1, 1), (2, 5)] {
+                out[dof] += wt * self.drift[cell][i][j];
+            }
+        }
+        out
+    }
+
+    /// |X(omega, beta)|^2 of the first-order force RAO, Re and Im interpolated.
+    fn force_norm_sqr(&self, omega: f64, beta: f64) -> [f64; 6] {
+        let mut out = [0.0; 6];
+        for d in 0..6 {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, j, wt) in weights(&self.w_force, &self.headings, omega, beta) {
+                re += wt * self.force[d][i][j].0;
+                im += wt * self.force[d][i][j].1;
+            }
+            out[d] = re * re + im * im;
+        }
+        out
+    }
+}
+
 /// Run `duration_s` at `dt_s`: time means of first order and drift, variance of first order.
 fn run(
     raos: &Arc<VesselRaos>,
@@ -91,7 +192,7 @@ fn run(
 #[test]
 fn long_run_mean_drift_is_sum_of_f2_a_squared() {
     let raos = supply();
-    let drift = raos.drift.clone().unwrap();
+    let table = raw_tables();
     // Head sea, long-crested: ship heading North, waves travelling South (beta = 180 deg);
     // then a short-crested sea from the port bow on a ship heading 30 deg.
     let cases = [
@@ -107,12 +208,14 @@ fn long_run_mean_drift_is_sum_of_f2_a_squared() {
         let mut expected = Vector6::zeros();
         let mut variance = Vector6::zeros();
         for c in &comps {
+            // The expectation from the raw table: F2 and |X|^2 at the wave's heading
+            // relative to the bow, beta = direction of travel - psi.
             let beta = c.direction_to_rad - psi;
-            let f2 = drift.interpolate(c.omega_rad_s, beta);
-            let x = raos.force.interpolate(c.omega_rad_s, beta);
+            let f2 = table.drift(c.omega_rad_s, beta);
+            let x2 = table.force_norm_sqr(c.omega_rad_s, beta);
             for d in 0..6 {
                 expected[d] += f2[d] * c.amplitude_m.powi(2);
-                variance[d] += 0.5 * x[d].norm_sqr() * c.amplitude_m.powi(2);
+                variance[d] += 0.5 * x2[d] * c.amplitude_m.powi(2);
             }
         }
         let eta = Vector6::new(120.0, -40.0, 0.0, 0.0, 0.0, psi);
@@ -125,7 +228,7 @@ fn long_run_mean_drift_is_sum_of_f2_a_squared() {
                 println!("  dof {d}: mean drift relative error {rel:.4}");
                 assert!(rel <= 0.02, "dof {d}: mean {} vs {}", m2[d], expected[d]);
             }
-            if variance[d] > 0.0 && d != 3 {
+            if variance[d] > 0.0 {
                 let sd = variance[d].sqrt();
                 assert!(
                     m1[d].abs() < 0.02 * sd,

@@ -1,5 +1,7 @@
-//! Long-run statistics: wave elevation over 3 simulated hours (4 std = Hs), Gauss-Markov
-//! current variance and correlation time independent of the time step, gust variance.
+//! Long-run statistics: wave elevation over 3 simulated hours (4 std = Hs, and its Welch PSD
+//! against S(omega) band by band), Gauss-Markov current variance and correlation time
+//! independent of the time step, gust variance against the closed forms of Harris and
+//! NORSOK, the wind direction's wander against its Gauss-Markov law.
 
 use vessel_sim::config::environment::{build_environment, EnvironmentConfig};
 use vessel_sim::model::environment::gauss_markov::GaussMarkov;
@@ -158,7 +160,8 @@ fn saturation_holds_the_speed_in_its_limits() {
     );
 }
 
-/// Simpson's rule of S(f) on a log grid, independent of the harmonic construction.
+/// Simpson's rule of S(f) on a log grid: checks the harmonic construction against the crate's
+/// own density (the density itself: `gust_variance_matches_the_closed_forms_...`).
 fn spectrum_integral(s: &GustSpectrum, u10: f64, lo: f64, hi: f64) -> f64 {
     let n = 20_000;
     let (a, b) = (lo.ln(), hi.ln());
@@ -229,4 +232,240 @@ fn a_reset_clock_restarts_the_current_process_without_freezing_it() {
     assert_eq!(a, before, "going back in time does not advance the process");
     let b = env.sample(1.0, &eta, &nu).current_ned_mps;
     assert_ne!(a, b);
+}
+
+/// JONSWAP (Hs, omega0 = 2 pi / Tp, gamma = 3.3) written out from physics.md section 5
+/// (MSS `waveSpectrum` type 7), m^2 s: independent of the crate's spectra. The modified PM
+/// in omega0: A = 5/16 Hs^2 omega0^4, B = 5/4 omega0^4 (the 487 and 1949 of the T0 form,
+/// unrounded: rounded, B moves the low-frequency tail by 4 % at 0.2 rad/s).
+fn jonswap_by_hand(omega: f64, hs: f64, tp: f64) -> f64 {
+    let omega0 = 2.0 * std::f64::consts::PI / tp;
+    let (a, b) = (5.0 / 16.0 * hs * hs * omega0.powi(4), 1.25 * omega0.powi(4));
+    let gamma: f64 = 3.3;
+    let sigma = if omega <= omega0 { 0.07 } else { 0.09 };
+    let r = (-(omega - omega0).powi(2) / (2.0 * sigma * sigma * omega0 * omega0)).exp();
+    (1.0 - 0.287 * gamma.ln()) * a * omega.powi(-5) * (-b * omega.powi(-4)).exp() * gamma.powf(r)
+}
+
+/// One-sided PSD (m^2 s / rad) of `x` sampled every `dt` s by Welch's method: Hann-windowed
+/// segments of `len` samples overlapping by half, at omega_k = 2 pi k / (len dt), k = 1..=k_max.
+fn welch(x: &[f64], dt: f64, len: usize, k_max: usize) -> Vec<(f64, f64)> {
+    use std::f64::consts::PI;
+    let window: Vec<f64> = (0..len)
+        .map(|n| 0.5 - 0.5 * (2.0 * PI * n as f64 / len as f64).cos())
+        .collect();
+    let w2: f64 = window.iter().map(|w| w * w).sum();
+    let (cos, sin): (Vec<f64>, Vec<f64>) = (0..len)
+        .map(|n| (2.0 * PI * n as f64 / len as f64).sin_cos())
+        .map(|(s, c)| (c, s))
+        .unzip();
+    let mut psd = vec![0.0; k_max + 1];
+    let mut segments = 0;
+    let mut start = 0;
+    while start + len <= x.len() {
+        let seg = &x[start..start + len];
+        let mean = seg.iter().sum::<f64>() / len as f64;
+        for (k, p) in psd.iter_mut().enumerate().skip(1) {
+            let (mut re, mut im) = (0.0, 0.0);
+            for n in 0..len {
+                let v = window[n] * (seg[n] - mean);
+                let idx = (k * n) % len;
+                re += v * cos[idx];
+                im -= v * sin[idx];
+            }
+            *p += re * re + im * im;
+        }
+        segments += 1;
+        start += len / 2;
+    }
+    // |X|^2 dt / sum w^2 is the two-sided density in Hz; x2 one-sided, / 2 pi per rad/s.
+    let scale = 2.0 * dt / (w2 * segments as f64) / (2.0 * PI);
+    (1..=k_max)
+        .map(|k| (2.0 * PI * k as f64 / (len as f64 * dt), psd[k] * scale))
+        .collect()
+}
+
+#[test]
+fn the_simulated_elevation_has_the_spectrum_band_by_band() {
+    let (hs, tp, lo, hi, n) = (3.0, 9.0, 0.2, 2.5, 200);
+    let yaml = format!(
+        "  waves: {{spectrum: jonswap, hs_m: {hs}, tp_s: {tp}, gamma: 3.3, n_frequencies: {n}, \
+         omega_min_rad_s: {lo}, omega_max_rad_s: {hi}}}\n"
+    );
+    let env = env_from(&yaml, 21);
+    let field = &env.waves().unwrap().field;
+
+    // Each amplitude is sqrt(2 S(omega_k) d_omega) times one rescale factor (to make
+    // sum A^2 / 2 the band's m0): the same for every component, and close to 1.
+    let d_omega = (hi - lo) / n as f64;
+    let factors: Vec<f64> = field
+        .components()
+        .iter()
+        .map(|c| c.amplitude_m / (2.0 * jonswap_by_hand(c.omega_rad_s, hs, tp) * d_omega).sqrt())
+        .filter(|f| f.is_finite())
+        .collect();
+    let f0 = factors[n / 2];
+    let spread = factors
+        .iter()
+        .map(|f| (f / f0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("rescale factor {f0:.6}, spread over the components {spread:.1e}");
+    assert!(
+        spread < 1e-9,
+        "amplitudes not sqrt(2 S d_omega) x one factor: {spread}"
+    );
+    assert!((f0 - 1.0).abs() < 0.01, "rescale factor {f0}");
+
+    // Welch PSD of 3 h sampled every 0.5 s at a fixed point, against S(omega), band by band.
+    let dt = 0.5;
+    let x: Vec<f64> = (0..(3.0 * 3600.0 / dt) as usize)
+        .map(|i| field.elevation(i as f64 * dt, 120.0, -40.0))
+        .collect();
+    let len = 1024; // 512 s: bins of 0.0123 rad/s
+    let psd = welch(&x, dt, len, 260);
+    let d_bin = psd[0].0;
+    let m0_total: f64 = psd.iter().map(|(_, p)| p * d_bin).sum();
+    let mut checked = 0;
+    let band = 0.1;
+    let mut b_lo = 0.3;
+    while b_lo < 2.0 {
+        let b_hi = b_lo + band;
+        let measured: f64 = psd
+            .iter()
+            .filter(|(w, _)| *w >= b_lo && *w < b_hi)
+            .map(|(_, p)| p * d_bin)
+            .sum();
+        // The same bins' share of S by the midpoint rule (S varies little over a bin).
+        let expected: f64 = psd
+            .iter()
+            .filter(|(w, _)| *w >= b_lo && *w < b_hi)
+            .map(|(w, _)| jonswap_by_hand(*w, hs, tp) * d_bin)
+            .sum();
+        if expected > 0.02 * hs * hs / 16.0 {
+            let ratio = measured / expected;
+            println!("band {b_lo:.1}-{b_hi:.1} rad/s: Welch {measured:.4} m^2, S {expected:.4} m^2, ratio {ratio:.3}");
+            assert!(
+                (ratio - 1.0).abs() < 0.1,
+                "band {b_lo:.1}-{b_hi:.1}: {ratio}"
+            );
+            checked += 1;
+        }
+        b_lo = b_hi;
+    }
+    assert!(checked >= 6, "{checked} bands checked");
+    println!(
+        "Welch m0 {m0_total:.4} m^2, Hs^2/16 {:.4} m^2",
+        hs * hs / 16.0
+    );
+    assert!((m0_total / (hs * hs / 16.0) - 1.0).abs() < 0.03);
+}
+
+// Gamma function values (Abramowitz & Stegun tables, to 16 digits) for the closed forms.
+const GAMMA_1_3: f64 = 2.678_938_534_707_748; // Gamma(1/3)
+const GAMMA_5_6: f64 = 1.128_787_029_908_126; // Gamma(5/6)
+const GAMMA_1_N: f64 = 1.065_753_199_519_071; // Gamma(1/n), n = 0.468: Gamma(2.136752)
+const GAMMA_2_3N: f64 = 0.886_200_948_568_262; // Gamma(2/(3n)) = Gamma(1.424501)
+const GAMMA_5_3N: f64 = 3.557_868_118_170_141; // Gamma(5/(3n)) = Gamma(3.561254)
+
+#[test]
+fn gust_variance_matches_the_closed_forms_of_harris_and_norsok() {
+    use std::f64::consts::PI;
+    // Harris: S(f) = 4 kappa L U / (2 + (f L / U)^2)^(5/6). With x = f L / U,
+    // int_0^inf S df = 4 kappa U^2 int_0^inf (2 + x^2)^(-5/6) dx
+    //               = 4 kappa U^2 2^(-1/3) sqrt(pi) Gamma(1/3) / (2 Gamma(5/6)).
+    let (kappa, l, u): (f64, f64, f64) = (0.0026, 1800.0, 12.0);
+    let harris_total =
+        4.0 * kappa * u * u * 2f64.powf(-1.0 / 3.0) * PI.sqrt() * GAMMA_1_3 / (2.0 * GAMMA_5_6);
+    assert!((harris_total - 2.500_047).abs() < 1e-6, "{harris_total}");
+    // NORSOK at z = 10 m: S(f) = 320 (U/10)^2 / (1 + x^n)^(5/(3n)), x = 172 f (U/10)^(-3/4);
+    // int_0^inf (1 + x^n)^(-5/(3n)) dx = B(1/n, 2/(3n)) / n (a Beta integral), so
+    // sigma^2 = 320 (U/10)^2 / (172 (U/10)^(-3/4)) Gamma(1/n) Gamma(2/(3n)) / (n Gamma(5/(3n))).
+    // At U = 15 m/s by hand: 320 x 2.25 / (172 x 0.73778) x 0.56722 = 3.2183 m^2/s^2.
+    let n = 0.468;
+    let u_n = 15.0;
+    let norsok_total = 320.0 * (u_n / 10.0f64).powi(2) / (172.0 * (u_n / 10.0f64).powf(-0.75))
+        * GAMMA_1_N
+        * GAMMA_2_3N
+        / (n * GAMMA_5_3N);
+    assert!((norsok_total - 3.2183).abs() < 1e-4, "{norsok_total}");
+
+    // The harmonics over [1e-5, 20] Hz miss at most the tails: below, S(0) f_lo; above, the
+    // f^(-5/3) asymptote of both spectra integrated, which bounds them from above.
+    let (lo, hi): (f64, f64) = (1e-5, 20.0);
+    let cases = [
+        (
+            GustSpectrum::Harris {
+                length_scale_m: l,
+                surface_drag_coefficient: kappa,
+            },
+            u,
+            harris_total,
+            4.0 * kappa * l * u * 2f64.powf(-5.0 / 6.0) * lo
+                + 4.0 * kappa * l * u * (u / l).powf(5.0 / 3.0) * 1.5 * hi.powf(-2.0 / 3.0),
+        ),
+        (
+            GustSpectrum::Norsok,
+            u_n,
+            norsok_total,
+            320.0 * (u_n / 10.0f64).powi(2) * lo
+                + 320.0
+                    * (u_n / 10.0f64).powi(2)
+                    * (172.0 * (u_n / 10.0f64).powf(-0.75)).powf(-5.0 / 3.0)
+                    * 1.5
+                    * hi.powf(-2.0 / 3.0),
+        ),
+    ];
+    for (s, speed, total, tails) in cases {
+        let field = GustField::generate(&s, speed, 800, lo, hi, &mut Rng::new(5));
+        let v = field.variance();
+        println!("{s:?}: harmonics {v:.4} m^2/s^2, closed form {total:.4} (tails <= {tails:.4})");
+        assert!(
+            v > 0.99 * (total - tails) && v < 1.01 * total,
+            "{s:?}: {v} vs closed form {total} - tails {tails}"
+        );
+    }
+}
+
+#[test]
+fn wind_direction_wanders_as_its_gauss_markov_process() {
+    // mu = 0.01 1/s, sigma = 0.5 deg/sqrt(s): stationary std sigma / sqrt(2 mu) = 3.536 deg,
+    // correlation e^-1 after 1/mu = 100 s, mean the configured 45 deg; speed untouched.
+    let yaml = "  wind:\n    speed_mps: 12.0\n    direction_from_deg: 45.0\n    \
+                direction_wander: {mu_per_s: 0.01, sigma_deg_per_sqrt_s: 0.5}\n";
+    let mut env = env_from(yaml, 9);
+    let (dt, n) = (1.0, 1_000_000);
+    let mut dev = Vec::with_capacity(n);
+    for i in 0..n {
+        let s = env.sample(i as f64 * dt, &Vector6::zeros(), &Vector6::zeros());
+        let v = s.wind_ned_mps;
+        assert!((v.norm() - 12.0).abs() < 1e-9, "speed {}", v.norm());
+        // The air moves toward from + 180 deg.
+        let from = (-v[1]).atan2(-v[0]).to_degrees();
+        dev.push((from - 45.0 + 180.0).rem_euclid(360.0) - 180.0);
+    }
+    let mean = dev.iter().sum::<f64>() / n as f64;
+    let var = dev.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n as f64;
+    let lag = 100;
+    let cov = (0..n - lag)
+        .map(|i| (dev[i] - mean) * (dev[i + lag] - mean))
+        .sum::<f64>()
+        / (n - lag) as f64;
+    let std_theory = 0.5 / (2.0f64 * 0.01).sqrt();
+    println!(
+        "wander: mean {mean:.3} deg, std {:.3} deg (theory {std_theory:.3}), correlation at 1/mu {:.3}",
+        var.sqrt(),
+        cov / var
+    );
+    assert!(mean.abs() < 0.3, "mean deviation {mean} deg");
+    assert!((var.sqrt() / std_theory - 1.0).abs() < 0.05);
+    assert!((cov / var - (-1.0f64).exp()).abs() < 0.05);
+    // Without the section the direction holds still.
+    let mut still = env_from("  wind: {speed_mps: 12.0, direction_from_deg: 45.0}\n", 9);
+    let a = still
+        .sample(0.0, &Vector6::zeros(), &Vector6::zeros())
+        .wind_ned_mps;
+    let b = still
+        .sample(5000.0, &Vector6::zeros(), &Vector6::zeros())
+        .wind_ned_mps;
+    assert_eq!(a, b);
 }

@@ -106,6 +106,7 @@ fn env_logger_init() {
         fn log(&self, r: &log::Record) {
             if self.enabled(r.metadata()) {
                 eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
+                vessel_sim::io::ros::rosout::forward(r);
             }
         }
         fn flush(&self) {}

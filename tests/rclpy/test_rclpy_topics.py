@@ -4,7 +4,8 @@ default QoS (reliable, volatile, depth 10) and with its sensor-data QoS (best ef
 
 import importlib
 
-from rcl_interfaces.msg import ParameterEvent
+from geometry_msgs.msg import Vector3, Wrench
+from rcl_interfaces.msg import Log, ParameterEvent
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy, qos_profile_sensor_data
@@ -94,6 +95,10 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
             got[(topic, label)] = peer.collector(cls, topic, qos)
     assert skipped <= NOT_ON_PYPI, f"types rclpy cannot import: {skipped}"
 
+    # /rosout needs a record: one command, then none, trips the watchdog (1 s) and its warning.
+    cmd = n.create_publisher(Wrench, f"{NS}/cmd_wrench", 10)
+    peer.spin_until(lambda: cmd.get_subscription_count() >= 1, what="cmd_wrench matched")
+    cmd.publish(Wrench(force=Vector3(x=10.0)))
     # /parameter_events needs a change: one set through rclpy's parameter client.
     client = AsyncParameterClient(n, f"{NS}/vessel_sim")
     assert client.wait_for_services(timeout_sec=10.0)
@@ -106,7 +111,8 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
     print("messages in 2.5 s:", {f"{t} [{q}]": c for (t, q), c in sorted(counts.items())})
     silent = [k for k, c in counts.items() if c == 0 and k[0] not in ON_EVENT]
     assert not silent, f"no message: {silent}"
-    assert counts[("/parameter_events", "default")] >= 1 and counts[("/parameter_events", "sensor_data")] >= 1
+    for topic in ON_EVENT:
+        assert counts[(topic, "default")] >= 1 and counts[(topic, "sensor_data")] >= 1, topic
     for (topic, label), c in counts.items():
         if topic in ON_EVENT or topic == "/diagnostics":
             continue
@@ -124,3 +130,6 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
     events = [e for e in got[("/parameter_events", "default")] if e.node == f"{NS}/vessel_sim"]
     assert isinstance(events[0], ParameterEvent) and isinstance(got[("/clock", "default")][0], Clock)
     assert {p.name for p in events[-1].changed_parameters} >= {"environment.wind.speed_mps"}
+    for label in ("default", "sensor_data"):
+        warnings = [m for m in got[("/rosout", label)] if m.level == Log.WARN and m.name == "vessel_sim"]
+        assert any("no command" in m.msg for m in warnings), got[("/rosout", label)]

@@ -10,5 +10,6 @@ pub mod host;
 pub mod launch;
 pub mod messages;
 pub mod node;
+pub mod rosout;
 pub mod sim_host;
 pub mod topics;

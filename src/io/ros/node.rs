@@ -321,6 +321,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
                 .start_parameter_services(false),
         )
         .map_err(|e| format!("node: {e:?}"))?;
+    super::rosout::attach(node.logging_handle());
     info!("{}", plan.describe());
 
     let lossless = !matches!(settings.mode, Mode::Paced { .. });

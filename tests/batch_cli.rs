@@ -66,7 +66,11 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
     ] {
         expected.push(c.to_string());
     }
-    assert_eq!(header, expected);
+    // Then the Otter's sensors (imu, gnss, compass), each from `<name>_stamp`.
+    assert_eq!(header[..expected.len()], expected[..]);
+    let sensors = &header[expected.len()..];
+    assert_eq!(sensors[0], "imu_stamp");
+    assert!(sensors.contains(&"gnss_lat") && sensors.contains(&"compass_mz"));
     // Every column name is unique (a load's yaw moment `wind_N` is not the wind's north velocity).
     let mut unique = header.clone();
     unique.sort();

@@ -12,6 +12,13 @@ simulation:
 
 vessel: otter_consistent
 
+# Where the NED origin lies (Trondheimsfjorden) and the earth's field there (WMM, about
+# 2026: 51.6 uT, inclination 74.6 deg down, declination 3.9 deg east) for the sensors.
+origin: {lat_deg: 63.4400, lon_deg: 10.4000, height_m: 0.0}
+magnetic_field: {intensity_nt: 51600.0, declination_deg: 3.9, inclination_deg: 74.6}
+sensors:                        # the Otter's IMU, GNSS and compass; the IMU at 50 Hz here
+  - {name: imu, rate_hz: 50}
+
 initial:
   eta: {north_m: 0.0, east_m: 0.0, down_m: 0.0, roll_deg: 0.0, pitch_deg: 0.0, yaw_deg: 0.0}
   nu: {u_mps: 0.0, v_mps: 0.0, w_mps: 0.0, p_deg_s: 0.0, q_deg_s: 0.0, r_deg_s: 0.0}

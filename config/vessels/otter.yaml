@@ -114,3 +114,42 @@ wind:
   lateral_centroid_height_m: 0.25
   lateral_centroid_x_m: 0.0
   coefficients: { model: blendermann, vessel_class: speed_boat }
+
+# Sensors (config::sensors). Rates are the outputs configured here, chosen to divide every
+# simulation rate the catalogue runs at (10, 20, 50, 100 Hz); a scenario raises them by
+# name, e.g. `sensors: [{name: imu, rate_hz: 50}]`. Splits of one data-sheet figure into
+# white noise and a Gauss-Markov drift, and the correlation times, are ESTIMATES (data
+# sheets give the totals only).
+sensors:
+  - name: imu
+    type: imu
+    data_sheet: "Xsens MTi-630 AHRS, MTi 600-series data sheet: gyro noise density 0.007 deg/s/sqrt(Hz), in-run bias stability 8 deg/h, range 2000 deg/s; accelerometer noise density 60 ug/sqrt(Hz), in-run bias stability 10 ug, range 10 g; roll/pitch 0.2 deg RMS (dynamic)"
+    position_m: [0.2, 0.0, -0.25]
+    rpy_deg: [0.0, 0.0, 0.0]
+    rate_hz: 10
+    accelerometer:
+      noise_density: 5.884e-4          # 60 ug/sqrt(Hz) x 9.80665e-6, m/s^2/sqrt(Hz)
+      bias_sigma: 9.81e-5              # 10 ug, m/s^2
+      bias_correlation_s: 100.0        # ESTIMATE
+      range: 98.07                     # 10 g
+    gyro:
+      noise_density: 1.2217e-4         # 0.007 deg/s/sqrt(Hz), rad/s/sqrt(Hz)
+      bias_sigma: 3.878e-5             # 8 deg/h, rad/s
+      bias_correlation_s: 100.0        # ESTIMATE
+      range: 34.9                      # 2000 deg/s
+    orientation: {white_sigma: 3.49e-3}   # 0.2 deg, rad (the data sheet's heading: 1 deg)
+  - name: gnss
+    type: gnss
+    data_sheet: "u-blox ZED-F9P data sheet: horizontal position accuracy 1.5 m CEP (PVT, standalone), velocity accuracy 0.05 m/s, navigation rate up to 20 Hz"
+    position_m: [-0.3, 0.0, -0.8]      # antenna on the mast
+    rate_hz: 5
+    horizontal: {white_sigma: 0.4, bias_sigma: 1.2, bias_correlation_s: 300.0}   # m; 1.5 m CEP = 1.27 m per axis
+    vertical: {white_sigma: 0.8, bias_sigma: 2.4, bias_correlation_s: 300.0}     # m; ESTIMATE: twice the horizontal
+    velocity: {white_sigma: 0.05}      # m/s
+  - name: compass
+    type: magnetometer
+    data_sheet: "PNI RM3100 data sheet: noise 15 nT (200 cycle counts), resolution 13 nT, range 800 uT"
+    position_m: [0.5, 0.0, -0.3]
+    rate_hz: 10
+    noise: {white_sigma: 1.5e-8, resolution: 1.3e-8, range: 8.0e-4}   # T
+    hard_iron_t: [0.0, 0.0, 0.0]

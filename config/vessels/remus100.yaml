@@ -92,3 +92,38 @@ fins:
     lift_slope_per_rad: 0.7
     max_angle_deg: 15
     time_constant_s: 0.1
+
+# Sensors (config::sensors). Rates divide every simulation rate the catalogue runs at (10,
+# 20, 50, 100 Hz); a scenario raises them by name. Splits of one data-sheet figure into
+# parts, and the correlation times, are ESTIMATES.
+sensors:
+  - name: imu
+    type: imu
+    data_sheet: "Xsens MTi-630 AHRS, MTi 600-series data sheet: gyro noise density 0.007 deg/s/sqrt(Hz), in-run bias stability 8 deg/h; accelerometer noise density 60 ug/sqrt(Hz), in-run bias stability 10 ug; roll/pitch 0.2 deg RMS"
+    position_m: [0.1, 0.0, 0.0]
+    rate_hz: 10
+    accelerometer: {noise_density: 5.884e-4, bias_sigma: 9.81e-5, bias_correlation_s: 100.0, range: 98.07}
+    gyro: {noise_density: 1.2217e-4, bias_sigma: 3.878e-5, bias_correlation_s: 100.0, range: 34.9}
+    orientation: {white_sigma: 3.49e-3}
+  - name: depth
+    type: pressure
+    data_sheet: "Keller Series 33X, 0-20 bar abs: accuracy 0.05 %FS (1000 Pa), resolution 0.002 %FS (40 Pa)"
+    position_m: [-0.3, 0.0, 0.05]
+    rate_hz: 10
+    noise: {white_sigma: 20.0, turn_on_bias_sigma: 1000.0, resolution: 40.0}   # Pa; white part ESTIMATE
+  - name: dvl
+    type: dvl
+    data_sheet: "Teledyne RDI Workhorse Navigator 1200 kHz: bottom-track altitude 0.5-30 m, long-term accuracy 0.2 % +- 1 mm/s, single-ping standard deviation about 3 mm/s at 1 m/s"
+    position_m: [0.2, 0.0, 0.08]       # looking down (the model measures over ground in its axes)
+    rate_hz: 5
+    noise: {white_sigma: 3.0e-3, scale_factor_sigma: 2.0e-3, turn_on_bias_sigma: 1.0e-3}   # m/s
+    min_range_m: 0.5
+    max_range_m: 30.0
+  - name: gnss
+    type: gnss
+    data_sheet: "u-blox ZED-F9P data sheet: horizontal position accuracy 1.5 m CEP (standalone), velocity 0.05 m/s; a fix only while the antenna is out of the water"
+    position_m: [-0.4, 0.0, -0.2]      # antenna mast
+    rate_hz: 5
+    horizontal: {white_sigma: 0.4, bias_sigma: 1.2, bias_correlation_s: 300.0}
+    vertical: {white_sigma: 0.8, bias_sigma: 2.4, bias_correlation_s: 300.0}
+    velocity: {white_sigma: 0.05}

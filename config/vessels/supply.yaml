@@ -89,3 +89,41 @@ wind:
   lateral_centroid_height_m: 7.0
   lateral_centroid_x_m: 2.5
   coefficients: { model: blendermann, vessel_class: offshore_supply_vessel }
+
+# Sensors (config::sensors). Rates divide every simulation rate the catalogue runs at (10,
+# 20, 50, 100 Hz); a scenario raises them by name. Splits of one data-sheet figure into
+# white noise and a Gauss-Markov drift, and the correlation times, are ESTIMATES.
+sensors:
+  - name: gnss_fwd
+    type: gnss
+    data_sheet: "u-blox ZED-F9P data sheet: horizontal accuracy 1.0 m CEP with SBAS, velocity 0.05 m/s; as a moving base the F9P gives the baseline's heading, 0.4 deg at 1 m baseline (scaling with 1 / baseline: 0.013 deg at 30 m)"
+    position_m: [20.0, 0.0, -18.0]     # on the wheelhouse roof
+    rate_hz: 5
+    horizontal: {white_sigma: 0.3, bias_sigma: 0.8, bias_correlation_s: 300.0}   # m; 1.0 m CEP = 0.85 m per axis
+    vertical: {white_sigma: 0.6, bias_sigma: 1.6, bias_correlation_s: 300.0}     # m; ESTIMATE: twice the horizontal
+    velocity: {white_sigma: 0.05}
+    dual_antenna:
+      baseline_m: [-30.0, 0.0, 0.0]    # to gnss_aft
+      heading: {white_sigma: 2.3e-4}   # rad (0.013 deg)
+  - name: gnss_aft
+    type: gnss
+    data_sheet: "u-blox ZED-F9P data sheet: horizontal accuracy 1.0 m CEP with SBAS, velocity 0.05 m/s"
+    position_m: [-10.0, 0.0, -18.0]
+    rate_hz: 5
+    horizontal: {white_sigma: 0.3, bias_sigma: 0.8, bias_correlation_s: 300.0}
+    vertical: {white_sigma: 0.6, bias_sigma: 1.6, bias_correlation_s: 300.0}
+    velocity: {white_sigma: 0.05}
+  - name: imu
+    type: imu
+    data_sheet: "Xsens MTi-630 AHRS, MTi 600-series data sheet: gyro noise density 0.007 deg/s/sqrt(Hz), in-run bias stability 8 deg/h; accelerometer noise density 60 ug/sqrt(Hz), in-run bias stability 10 ug; roll/pitch 0.2 deg RMS"
+    position_m: [0.0, 0.0, -5.0]
+    rate_hz: 10
+    accelerometer: {noise_density: 5.884e-4, bias_sigma: 9.81e-5, bias_correlation_s: 100.0, range: 98.07}
+    gyro: {noise_density: 1.2217e-4, bias_sigma: 3.878e-5, bias_correlation_s: 100.0, range: 34.9}
+    orientation: {white_sigma: 3.49e-3}
+  - name: anemometer
+    type: wind_sensor
+    data_sheet: "Gill WindSonic data sheet: speed accuracy 2 % at 12 m/s, resolution 0.01 m/s, range 0-60 m/s, output 0.25-4 Hz (a 2-D sensor: its vertical component is ours)"
+    position_m: [22.0, 0.0, -25.0]     # mast top above the wheelhouse
+    rate_hz: 2
+    noise: {white_sigma: 0.24, resolution: 0.01, range: 60.0}   # m/s

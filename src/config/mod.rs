@@ -8,6 +8,7 @@ pub mod limits;
 pub mod rao_files;
 pub mod ros;
 pub mod scenario;
+pub mod sensors;
 pub mod vessel;
 
 pub use error::ConfigError;

@@ -43,15 +43,20 @@ use serde::Deserialize;
 use super::environment::{
     build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
 };
-use super::error::{parse_value, parse_yaml};
+use super::error::{join_path, parse_value, parse_yaml};
 use super::limits::{self as lim, Range};
 use super::rao_files::load_vessel_raos;
 use super::ros::RosConfig;
+use super::sensors::{
+    build_sensors, MagneticFieldConfig, OriginConfig, PlacedFault, SensorFaultConfig, SensorSetup,
+    Source as SensorSource, WorldParameters,
+};
 use super::vessel::{LoadedVessel, VesselConfig, CATALOGUE};
 use super::ConfigError;
 use crate::model::environment::rao::VesselRaos;
 use crate::model::environment::Environment;
 use crate::model::integrator::Method;
+use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, Simulator, State, ThrusterState};
 use crate::model::Vector6;
 
@@ -233,6 +238,9 @@ pub struct EventConfig {
     pub waves: Option<serde_yaml::Value>,
     #[serde(default)]
     pub current: Option<serde_yaml::Value>,
+    /// Sensor faults from this time on (config::sensors).
+    #[serde(default)]
+    pub sensor_faults: Vec<SensorFaultConfig>,
 }
 
 /// The environment sections a timeline event replaces, each a whole section as written
@@ -297,6 +305,15 @@ struct ScenarioFile {
     commands: CommandsConfig,
     #[serde(default)]
     timeline: Vec<EventConfig>,
+    /// Sensors added to the vessel's or overriding them by name (config::sensors).
+    #[serde(default)]
+    sensors: Vec<serde_yaml::Value>,
+    #[serde(default)]
+    origin: Option<OriginConfig>,
+    #[serde(default)]
+    magnetic_field: Option<MagneticFieldConfig>,
+    #[serde(default)]
+    water_depth_m: Option<f64>,
 }
 
 /// A scenario, read and validated.
@@ -315,6 +332,8 @@ pub struct Scenario {
     pub text: String,
     pub base_dir: PathBuf,
     raos: Option<Arc<VesselRaos>>,
+    /// The vessel's sensors with the scenario's changes, world and faults.
+    pub sensors: SensorSetup,
 }
 
 impl Scenario {
@@ -600,6 +619,44 @@ impl Scenario {
         }
         timeline.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
 
+        let faults: Vec<PlacedFault> = file
+            .timeline
+            .iter()
+            .enumerate()
+            .flat_map(|(i, ev)| {
+                ev.sensor_faults.iter().enumerate().map(move |(k, f)| {
+                    (
+                        ev.at_s,
+                        format!("timeline[{i}].sensor_faults[{k}]"),
+                        f.clone(),
+                    )
+                })
+            })
+            .collect();
+        let vessel_list = join_path(&vessel.prefix, "sensors");
+        let sensors = build_sensors(
+            &vessel.config.sensors,
+            SensorSource {
+                origin: &vessel.origin,
+                text: &vessel.text,
+                list_path: &vessel_list,
+            },
+            &file.sensors,
+            SensorSource {
+                origin,
+                text,
+                list_path: "sensors",
+            },
+            WorldParameters {
+                origin: file.origin,
+                magnetic_field: file.magnetic_field,
+                water_depth_m: file.water_depth_m,
+            },
+            &faults,
+            sim.rate_hz,
+            sim.substeps,
+        )?;
+
         // The vessel's RAOs, read once.
         let raos = match &vessel.config.waves {
             Some(w) => Some(Arc::new(load_vessel_raos(
@@ -622,6 +679,7 @@ impl Scenario {
             text: text.to_string(),
             base_dir: base_dir.to_path_buf(),
             raos,
+            sensors,
         };
         // Fail early on an environment the environment builder refuses, the scenario's
         // and each one a timeline event leaves in force (errors named at the event).
@@ -780,6 +838,16 @@ impl Scenario {
                 })
                 .collect(),
         }
+    }
+
+    /// The vessel's sensors for this scenario, streams from its seed.
+    pub fn build_sensor_suite(&self) -> SensorSuite {
+        SensorSuite::new(
+            self.sensors.specs.clone(),
+            self.sensors.model_world(&self.vessel),
+            self.simulation.seed,
+            self.step_s(),
+        )
     }
 
     /// A simulator for this scenario, at the initial state, with its environment.

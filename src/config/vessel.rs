@@ -46,6 +46,7 @@
 //! wind: {...}                      # optional, config::environment::VesselWindConfig
 //! waves: {...}                     # optional, config::rao_files::VesselWaveConfig (RAO files)
 //! current_load: {...}              # optional, config::environment::VesselCurrentLoadConfig
+//! sensors: [...]                   # optional, config::sensors (IMU, GNSS, compass, ...)
 //! ```
 //! Checked on loading: positive mass, symmetric positive definite inertia, symmetric
 //! M_A (to 1e-6 of its largest entry), M = M_RB + M_A positive definite, a dissipative
@@ -132,6 +133,10 @@ pub struct VesselConfig {
     /// as this load instead of through the relative velocity nu_r.
     #[serde(default)]
     pub current_load: Option<VesselCurrentLoadConfig>,
+    /// The craft's sensors (config::sensors::SensorConfig items), validated with the
+    /// scenario that runs it (rates against its loop rate, its additions and overrides).
+    #[serde(default)]
+    pub sensors: Vec<serde_yaml::Value>,
     /// The largest direct tau (ROS `cmd_wrench`, the scenario's `tau`) per component, BODY
     /// at CO; a component not given is the vessel's own scale (`default_tau_max`).
     #[serde(default)]

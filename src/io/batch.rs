@@ -26,12 +26,30 @@
 //! - `current_vel_N, current_vel_E, current_vel_D`: current velocity in NED (the way the
 //!   water moves), m/s; `wind_vel_N, wind_vel_E, wind_vel_D`: wind velocity in NED (the way the air
 //!   moves), m/s; `wave_elevation`: wave elevation at the craft, m, positive up.
+//! - per sensor, in the vessel file's order (then the scenario's additions), the latest
+//!   sample, held between samples (sample and hold: a 5 Hz GNSS repeats its values on the
+//!   19 rows between two fixes of a 100 Hz run; `<name>_stamp` says when it was measured;
+//!   NaN before the first sample, e.g. a DVL that never had bottom lock). Latency is a delivery delay and does not shift
+//!   these columns. `<name>_valid`: 0 when the last sample due was lost (an outage, a DVL
+//!   without bottom lock), else 1. Vectors in the sensor's own axes (its mounting applied
+//!   to FRD):
+//!   - imu: `_fx, _fy, _fz` specific force (m/s^2, level at rest fz = -g), `_wx, _wy, _wz`
+//!     angular rate (rad/s), with an AHRS `_roll, _pitch, _yaw` (rad, sensor -> NED, zyx);
+//!   - gnss: `_fix` (1 fix, 0 no fix: antenna under water, or the sample lost), `_lat`,
+//!     `_lon` (deg), `_height` (m above the WGS-84 ellipsoid), `_vel_N, _vel_E, _vel_D`
+//!     (m/s over ground), with two antennas `_heading` (rad from North);
+//!   - magnetometer: `_mx, _my, _mz` (T); pressure: `_pressure` (Pa);
+//!   - dvl: `_vx, _vy, _vz` (m/s over ground); wind_sensor: `_vx, _vy, _vz` (m/s, the air
+//!     relative to the sensor).
 
 use std::io::Write;
 use std::path::Path;
 
 use crate::config::scenario::Scenario;
 use crate::io::timeline::Timeline;
+use crate::model::environment::EnvironmentSample;
+use crate::model::sensors::suite::SensorParameters;
+use crate::model::sensors::{Reading, SensorSuite};
 use crate::model::simulator::{Simulator, State, StepOutput};
 
 const LOADS: [&str; 6] = ["wind", "waves", "drift", "current", "thrust", "environment"];
@@ -147,12 +165,15 @@ pub fn run<W: Write>(
     out: &mut W,
 ) -> Result<u64, String> {
     let mut sim = scenario.build_simulator().map_err(|e| e.to_string())?;
+    let mut sensors = scenario.build_sensor_suite();
     let mut timeline = Timeline::new(scenario);
     let mut commands = scenario.initial_commands();
     let mut environment = scenario.environment.clone();
     let io_err = |e: std::io::Error| format!("writing CSV: {e}");
-    out.write_all(header(&sim).as_bytes()).map_err(io_err)?;
-    write_row(out, sim.state(), &StepOutput::default()).map_err(io_err)?;
+    out.write_all(header_with_sensors(&sim, &sensors).as_bytes())
+        .map_err(io_err)?;
+    sensors.sample_state(sim.state(), &EnvironmentSample::default());
+    write_row(out, sim.state(), &StepOutput::default(), &sensors).map_err(io_err)?;
     let h = sim.step_s();
     let steps = (duration_s / h - 1e-9).ceil().max(0.0) as u64;
     let every = every.max(1) as u64;
@@ -167,15 +188,41 @@ pub fn run<W: Write>(
             )
             .map_err(|e| e.to_string())?;
         sim.step(&commands).map_err(|e| e.to_string())?;
+        sensors.sample_state(sim.state(), &sim.last_output().environment);
         if k % every == 0 || k == steps {
-            write_row(out, sim.state(), sim.last_output()).map_err(io_err)?;
+            write_row(out, sim.state(), sim.last_output(), &sensors).map_err(io_err)?;
         }
     }
     Ok(steps)
 }
 
-/// The CSV header line (with newline) for this simulator's thrusters.
+/// The CSV header line (with newline) for this simulator's thrusters, without sensors.
 pub fn header(sim: &Simulator) -> String {
+    header_with_sensors(
+        sim,
+        &SensorSuite::new(Vec::new(), Default::default(), 0, 1.0),
+    )
+}
+
+/// The column suffixes of one sensor (after `<name>_`).
+fn sensor_suffixes(p: &SensorParameters) -> &'static [&'static str] {
+    match p {
+        SensorParameters::Imu(i) if i.orientation.is_some() => {
+            &["fx", "fy", "fz", "wx", "wy", "wz", "roll", "pitch", "yaw"]
+        }
+        SensorParameters::Imu(_) => &["fx", "fy", "fz", "wx", "wy", "wz"],
+        SensorParameters::Gnss(g) if g.dual_antenna.is_some() => &[
+            "fix", "lat", "lon", "height", "vel_N", "vel_E", "vel_D", "heading",
+        ],
+        SensorParameters::Gnss(_) => &["fix", "lat", "lon", "height", "vel_N", "vel_E", "vel_D"],
+        SensorParameters::Magnetometer(_) => &["mx", "my", "mz"],
+        SensorParameters::Pressure(_) => &["pressure"],
+        SensorParameters::Dvl(_) | SensorParameters::WindSensor(_) => &["vx", "vy", "vz"],
+    }
+}
+
+/// The CSV header line (with newline) for this simulator's thrusters and these sensors.
+pub fn header_with_sensors(sim: &Simulator, sensors: &SensorSuite) -> String {
     let mut cols: Vec<String> = [
         "t", "N", "E", "D", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
     ]
@@ -206,12 +253,24 @@ pub fn header(sim: &Simulator) -> String {
     ] {
         cols.push(c.to_string());
     }
+    for s in sensors.sensors() {
+        cols.push(format!("{}_stamp", s.name()));
+        cols.push(format!("{}_valid", s.name()));
+        for suffix in sensor_suffixes(&s.spec.parameters) {
+            cols.push(format!("{}_{suffix}", s.name()));
+        }
+    }
     let mut s = cols.join(",");
     s.push('\n');
     s
 }
 
-fn write_row<W: Write>(out: &mut W, s: &State, o: &StepOutput) -> std::io::Result<()> {
+fn write_row<W: Write>(
+    out: &mut W,
+    s: &State,
+    o: &StepOutput,
+    sensors: &SensorSuite,
+) -> std::io::Result<()> {
     write!(out, "{}", s.time_s)?;
     for v in s.eta.iter().chain(s.nu.iter()) {
         write!(out, ",{v}")?;
@@ -239,5 +298,61 @@ fn write_row<W: Write>(out: &mut W, s: &State, o: &StepOutput) -> std::io::Resul
     for v in e.current_ned_mps.iter().chain(e.wind_ned_mps.iter()) {
         write!(out, ",{v}")?;
     }
-    writeln!(out, ",{}", e.wave_elevation_m)
+    write!(out, ",{}", e.wave_elevation_m)?;
+    for sensor in sensors.sensors() {
+        write_sensor(out, sensor)?;
+    }
+    writeln!(out)
+}
+
+/// `_stamp, _valid` and the held values of one sensor (NaN before its first sample).
+fn write_sensor<W: Write>(
+    out: &mut W,
+    sensor: &crate::model::sensors::Sensor,
+) -> std::io::Result<()> {
+    let Some(sample) = sensor.latest() else {
+        write!(out, ",NaN,0")?;
+        for _ in sensor_suffixes(&sensor.spec.parameters) {
+            write!(out, ",NaN")?;
+        }
+        return Ok(());
+    };
+    write!(out, ",{},{}", sample.stamp_s, u8::from(sensor.valid()))?;
+    let v3 = |out: &mut W, v: &crate::model::Vector3| write!(out, ",{},{},{}", v.x, v.y, v.z);
+    match &sample.reading {
+        Reading::Imu {
+            specific_force_mps2,
+            angular_rate_rad_s,
+            orientation,
+        } => {
+            v3(out, specific_force_mps2)?;
+            v3(out, angular_rate_rad_s)?;
+            if let Some(r) = orientation {
+                // zyx angles of R (sensor -> NED).
+                let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
+                let roll = r[(2, 1)].atan2(r[(2, 2)]);
+                let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+                write!(out, ",{roll},{pitch},{yaw}")?;
+            }
+        }
+        Reading::Gnss(g) => {
+            let fix = g.fix && sensor.valid();
+            write!(
+                out,
+                ",{},{},{},{}",
+                u8::from(fix),
+                g.latitude_deg,
+                g.longitude_deg,
+                g.height_m
+            )?;
+            v3(out, &g.velocity_ned_mps)?;
+            if let Some(h) = g.heading_rad {
+                write!(out, ",{h}")?;
+            }
+        }
+        Reading::Magnetometer { field_t } => v3(out, field_t)?,
+        Reading::Pressure { pressure_pa } => write!(out, ",{pressure_pa}")?,
+        Reading::Dvl { velocity_mps } | Reading::Wind { velocity_mps } => v3(out, velocity_mps)?,
+    }
+    Ok(())
 }

@@ -5,6 +5,7 @@ pub mod fins;
 pub mod integrator;
 pub mod kinematics;
 pub mod rng;
+pub mod sensors;
 pub mod simulator;
 pub mod thrusters;
 pub mod vessel;

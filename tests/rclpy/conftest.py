@@ -12,6 +12,7 @@ Fixtures:
   README does (`python3 node.py --ros-args ...`) with this venv's interpreter, stopped at teardown.
 """
 
+import functools
 import itertools
 import json
 import os
@@ -42,6 +43,7 @@ def sim_binary():
     return pathlib.Path(os.environ.get("VESSEL_SIM_BIN", REPO / "target" / "release" / "vessel-sim"))
 
 
+@functools.lru_cache(maxsize=None)
 def distro():
     """The distribution these wheels are (`jazzy`, `kilted`), from rclpy's own package."""
     from importlib.metadata import PackageNotFoundError, version
@@ -55,13 +57,15 @@ def distro():
     return "unknown"
 
 
-# Domains 0..232 are valid for the default port mapping. A random start keeps a second run
-# (the other distribution's, or an aborted earlier one) off this run's domains.
-_domains = itertools.count(random.randint(0, 100))
+# Domains 0..232 are valid for the default port mapping. The distributions run side by side
+# (tests/rclpy/run.sh), each in 90 domains of its own; a random start keeps an aborted earlier
+# run off this run's domains.
+_REGION = {"jazzy": 20, "kilted": 110}
+_domains = itertools.count(random.randint(0, 89))
 
 
 def next_domain():
-    return next(_domains) % 200 + 20
+    return _REGION.get(distro(), 20) + next(_domains) % 90
 
 
 _names = itertools.count(1)

@@ -114,8 +114,8 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
     for topic in ON_EVENT:
         assert counts[(topic, "default")] >= 1 and counts[(topic, "sensor_data")] >= 1, topic
     for (topic, label), c in counts.items():
-        if topic in ON_EVENT or topic == "/diagnostics":
-            continue
+        if topic not in EXPECTED or topic in ON_EVENT or topic == "/diagnostics":
+            continue  # sensors publish at rates of their own; at least one message each, above
         assert c >= 50, f"{topic} [{label}]: {c} messages in 2.5 s at 50 Hz"
 
     # Every header stamp is a /clock value (the state of one tick), both QoS alike.

@@ -57,3 +57,16 @@ VESSEL_SIM_BIN="$repo/target/humble/release/vessel-sim" VESSEL_SIM_DISTRO=humble
   exec "$0" -m pytest -q -p no:cacheprovider tests/py/test_node_distro.py tests/py/test_node_raw_cdr.py \
     tests/py/test_node_topics.py tests/py/test_node_services.py tests/py/test_node_params.py tests/py/test_node_loads.py
 ' "$venv/bin/python"
+
+# Hardening: a short soak (one simulated hour in as_fast_as_possible with every topic
+# subscribed: RSS flat within 2 MB, last /clock = ticks x step, no overrun), then a bounded
+# smoke run of each fuzz target (12 s each; cargo-fuzz 0.13.1 installed if missing, about a
+# minute; no sanitizer, the toolchain being stable).
+unshare -n bash -c '
+  set -e
+  ip link set lo up
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+  exec "$0" tests/bench/soak.py 1 --check
+' "$venv/bin/python"
+bash fuzz/run.sh 12

@@ -35,6 +35,18 @@ def _raw(reader, n=1000):
     return [bytes(data) for data, info in ddspy_take(reader._ref, _ANY, n) if info.valid_data]
 
 
+def _stamp(m):
+    """A message's time, whichever decoder made it: /clock's clock, /tf's first transform's
+    stamp, else the header's."""
+    if hasattr(m, "clock"):
+        t = m.clock
+    elif hasattr(m, "transforms"):
+        t = m.transforms[0].header.stamp
+    else:
+        t = m.header.stamp
+    return (t.sec, t.nanosec)
+
+
 def _same(a, b, path="msg"):
     """Field-by-field equality of a rosbags message and a cyclonedds one."""
     if hasattr(b, "__dataclass_fields__"):
@@ -64,7 +76,7 @@ def test_raw_cdr_of_every_topic_decodes_with_the_ros2_definitions(sim):
     # Both readers of a topic get the same samples; /diagnostics comes once a second.
     got = {t: ([], []) for t in TOPICS}
     deadline = time.monotonic() + 10
-    while any(len(r) < 3 or len(c) < 3 for r, c in got.values()):
+    while any(len(r) < 4 or len(c) < 4 for r, c in got.values()):
         assert time.monotonic() < deadline, {t: (len(r), len(c)) for t, (r, c) in got.items()}
         for t, (raw, typed) in pairs.items():
             got[t][0].extend(_raw(raw))
@@ -72,9 +84,13 @@ def test_raw_cdr_of_every_topic_decodes_with_the_ros2_definitions(sim):
         time.sleep(0.01)
     for topic, (raws, typed) in got.items():
         ros_type = TOPICS[topic][1]
-        n = min(len(raws), len(typed))
-        assert n >= 3
-        for data, msg in zip(raws[:n], typed[:n]):
+        # The two readers matched at slightly different times: pair their samples by stamp.
+        by_stamp = {_stamp(m): m for m in typed}
+        pairs = [(d, by_stamp.get(_stamp(store.deserialize_cdr(d, ros_type)))) for d in raws]
+        pairs = [(d, m) for d, m in pairs if m is not None]
+        n = len(pairs)
+        assert n >= 3, f"{topic}: {n} samples in both readers"
+        for data, msg in pairs:
             # Little-endian plain CDR (RustDDS writes CDR_LE: 00 01), as rmw does.
             assert data[:2] == b"\x00\x01", f"{topic}: encapsulation {data[:4].hex()}"
             decoded = store.deserialize_cdr(data, ros_type)

@@ -133,8 +133,14 @@ timeline:
     thrust = node.peer.reader(f"{NS}/wrench/thrust", rt.WrenchStamped, qos=COLLECT_QOS)
     Peer.wait_matched(thrust)
     ctl.run(80)
-    time.sleep(0.1)
-    by_t = {round(stamp_ns(m.header.stamp) / STEP_NS): m.wrench for m in thrust.take(N=1000)}
+    # Up to tick 75's loads (the last checked), however late they arrive.
+    by_t = {}
+    deadline = time.monotonic() + 10
+    while 75 not in by_t:
+        assert time.monotonic() < deadline, f"wrench/thrust up to tick {max(by_t, default=None)}"
+        by_t.update({round(stamp_ns(m.header.stamp) / STEP_NS): m.wrench for m in thrust.take(N=1000)})
+        time.sleep(0.01)
+    assert all(t in by_t for t in range(15, 76)), sorted(by_t)
     k = vessel_files.thrusters("otter")[0]["thrust"]["k_ahead"]
     w = by_t[15]
     assert w.force.y == 0.0 and w.torque.z == 0.0

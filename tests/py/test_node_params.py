@@ -24,6 +24,14 @@ def _wind_enu(speed, from_deg):
     return -speed * math.sin(f), -speed * math.cos(f)
 
 
+def _published_after_reply(reader):
+    """A sample published after the reply just received: the loop answers set_parameters
+    between ticks, so the next tick's sample shows what the request did."""
+    while reader.take(N=1000):
+        pass
+    return Peer.take_until(reader, count=2)[-1]
+
+
 def test_environment_parameters_change_the_running_sea(sim):
     node = sim(scenario_yaml(mode="realtime", rate_hz=50, environment=ENV))
     p = node.peer
@@ -61,8 +69,7 @@ def test_environment_parameters_change_the_running_sea(sim):
         rt.Parameter(name="environment.wind.direction_from_deg", value=rt.ParameterValue(type=rt.PARAMETER_INTEGER, integer_value=270)),
     ]))
     assert [x.successful for x in r.results] == [True, True], r
-    time.sleep(0.2)
-    w = Peer.latest(wind).vector
+    w = _published_after_reply(wind).vector
     ex, ey = _wind_enu(8.0, 270.0)
     assert abs(w.x - ex) < 1e-9 and abs(w.y - ey) < 1e-9, "west wind blows toward East"
     ev = Peer.take_until(events, lambda e: e.node == SRV, timeout=3)[0]
@@ -71,8 +78,7 @@ def test_environment_parameters_change_the_running_sea(sim):
 
     r = p.call(st, rt.SetParametersRequest(parameters=[rt.Parameter(name="environment.wind.speed_mps", value=_double(-3.0))]))
     assert not r.results[0].successful and "speed_mps" in r.results[0].reason, r.results[0].reason
-    time.sleep(0.2)
-    assert abs(Peer.latest(wind).vector.x - ex) < 1e-9, "a rejected value changes nothing"
+    assert abs(_published_after_reply(wind).vector.x - ex) < 1e-9, "a rejected value changes nothing"
     v = p.call(get, rt.GetParametersRequest(names=["environment.wind.speed_mps"])).values[0]
     assert v.double_value == 8.0
 

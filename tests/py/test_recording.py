@@ -150,7 +150,7 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
         f"no tick missing on /clock: {[(i, g) for i, g in enumerate(gaps) if g != TICK_NS][:5]} ({steps} steps)"
     assert clock[-1] - clock[0] >= SIM_S * 1_000_000_000, "30 simulated seconds recorded"
     t_ready = max(_stamps(per_topic[t][0])[0] if t != "/clock" else clock[0] for t in _per_tick(node_topics))
-    assert t_ready <= clock[0] + (steps - 1) * TICK_NS, "every topic was matched before the resume"
+    assert t_ready <= clock[0] + (steps - 1) * STEP_NS, "every topic was matched before the resume"
     expected = [c for c in clock if c >= t_ready]
     counts = {t: len(m) for t, m in per_topic.items()}
     print(storage, distro.name, counts)

@@ -39,13 +39,15 @@ def _remote(peer, kind):
     return [s for s in table.values() if s.participant_key != peer.dp.guid and s.topic_name.startswith("rt/")]
 
 
-# Published once per tick (a ~/step publishes each once); the others are latched, 1 Hz of
-# wall time, or published on events.
-NOT_PER_TICK = {"/rosout", "/parameter_events", "/tf_static", "/diagnostics"}
+def _every_tick(topic):
+    """Published at every tick (a ~/step publishes each once) and checked tick by tick; the
+    others are latched, at 1 Hz of wall time, on events, or at a sensor's own rate."""
+    return topic == "/clock" or (
+        topic.startswith("/otter/") and topic.split("/")[-1] in ("odom", "pose", "twist", "accel") or "/wrench/" in topic)
 
 
 def _per_tick(topics):
-    return sorted(t for t in topics if t not in NOT_PER_TICK)
+    return sorted(t for t in topics if _every_tick(t))
 
 
 @pytest.fixture(scope="module")
@@ -173,7 +175,7 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
         heads = [_stamps(m)[0] for m in msgs]
         assert all(b > a for a, b in zip(heads, heads[1:])), f"{topic}: stamps not increasing"
         assert all(b >= a for a, b in zip(bag_times[topic], bag_times[topic][1:])), f"{topic}: bag time"
-        if topic.startswith("/otter/") and topic.split("/")[-1] in ("odom", "pose", "twist", "accel") or "/wrench/" in topic:
+        if _every_tick(topic):
             # Every tick once: the same count as /clock, the same stamps.
             assert [h for h in heads if h >= t_ready] == expected, topic
     assert counts["/otter/odom"] == len(clock) >= N_TICKS

@@ -2,7 +2,6 @@
 like the file), announced on /parameter_events, and visible on the environment topics."""
 
 import math
-import time
 
 import ros_types as rt
 from conftest import COLLECT_QOS, Peer, scenario_yaml

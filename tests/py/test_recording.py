@@ -16,7 +16,7 @@ from rosbags.typesys import Stores, get_typestore
 
 import ros_types as rt
 from conftest import Peer, next_domain
-from loop_support import TOOLS, scenario, set_key
+from loop_support import scenario, set_key
 
 SIM_S, RATE_HZ, PUBLISH_HZ = 30, 100, 50
 TICK_NS = 1_000_000_000 // PUBLISH_HZ

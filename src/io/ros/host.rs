@@ -72,4 +72,9 @@ pub trait SimHost: Send {
     /// Changes whenever the parameters may have changed other than by `set_parameter` (a
     /// timeline event, a reset), so that the node re-reads and announces them.
     fn parameters_generation(&self) -> u64;
+    /// The vessel's sensors (sampled by `step`), their base topics and the physics steps
+    /// per tick; None without sensors.
+    fn sensors(&self) -> Option<(&crate::model::sensors::SensorSuite, &[String], u32)> {
+        None
+    }
 }

@@ -11,5 +11,6 @@ pub mod launch;
 pub mod messages;
 pub mod node;
 pub mod rosout;
+pub mod sensors;
 pub mod sim_host;
 pub mod topics;

@@ -28,6 +28,8 @@ use super::commands::{self, parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
 use super::host::{FinInfo, SimHost, ThrusterInfo};
+use super::sensors::{DelayLine, Endpoint, Pending as SensorPending, SensorInfo};
+use crate::model::sensors::suite::SensorParameters;
 use super::messages::*;
 use super::topics::{ros_default, tf_static, Names};
 use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
@@ -287,6 +289,58 @@ fn publisher<M: RosMsg + Serialize>(
     Ok(p)
 }
 
+/// The publishers of the host's sensors (super::sensors), in the suite's order.
+fn sensor_endpoints(
+    node: &mut Node,
+    names: &Names,
+    qos: &QosProfile,
+    published: &mut Vec<String>,
+    host: &dyn SimHost,
+    plan: &Plan,
+    convention: FrameConvention,
+) -> Result<Vec<SensorInfo>, String> {
+    let Some((suite, bases, _)) = host.sensors() else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::with_capacity(suite.sensors().len());
+    for (s, base) in suite.sensors().iter().zip(bases) {
+        let t = super::sensors::topics(&s.spec.parameters, base);
+        let p = |i: usize| t.get(i).cloned().unwrap_or_default();
+        let endpoint = match &s.spec.parameters {
+            SensorParameters::Imu(_) => {
+                Endpoint::Imu(publisher(node, names, &p(0), qos, published)?)
+            }
+            SensorParameters::Gnss(g) => Endpoint::Gnss {
+                fix: publisher(node, names, &p(0), qos, published)?,
+                vel: publisher(node, names, &p(1), qos, published)?,
+                heading: match g.dual_antenna {
+                    Some(_) => Some(publisher(node, names, &p(2), qos, published)?),
+                    None => None,
+                },
+            },
+            SensorParameters::Magnetometer(_) => {
+                Endpoint::Magnetometer(publisher(node, names, &p(0), qos, published)?)
+            }
+            SensorParameters::Pressure(_) => {
+                Endpoint::Pressure(publisher(node, names, &p(0), qos, published)?)
+            }
+            SensorParameters::Dvl(_) => {
+                Endpoint::Dvl(publisher(node, names, &p(0), qos, published)?)
+            }
+            SensorParameters::WindSensor(_) => {
+                Endpoint::Wind(publisher(node, names, &p(0), qos, published)?)
+            }
+        };
+        out.push(SensorInfo {
+            frame_id: super::sensors::frame_id(&plan.frames.prefix, s.name(), convention),
+            mounting: s.spec.mounting,
+            variances: s.variances(),
+            endpoint,
+        });
+    }
+    Ok(out)
+}
+
 fn publish<M: Serialize>(p: &Publisher<M>, m: M, fails: &mut u64) {
     if p.publish(m).is_err() {
         *fails += 1;
@@ -391,6 +445,16 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     } else {
         None
     };
+
+    let sensor_infos = sensor_endpoints(
+        &mut node,
+        &names,
+        &qos,
+        &mut published,
+        &*host,
+        &plan,
+        settings.ros.frames,
+    )?;
 
     // --- commands -------------------------------------------------------------------
     let fins = host.fins();
@@ -626,6 +690,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         frame_ids: plan.frames.clone(),
         thrusters,
         fins,
+        sensors: sensor_infos,
         failures: failures.clone(),
         max_publish_us: max_publish_us.clone(),
     };
@@ -633,6 +698,10 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         .name("sim-publish".into())
         .spawn(move || outbox.run(out_rx))
         .map_err(|e| format!("publisher thread: {e}"))?;
+    let sensor_delay = {
+        let hs = host.sensors();
+        DelayLine::new(hs.map(|x| x.0), hs.map(|x| x.2).unwrap_or(1))
+    };
     let mut lp = Loop {
         host,
         settings: settings.clone(),
@@ -649,6 +718,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         param_generation: 0,
         now_ns: 0,
         realtime: String::new(),
+        sensor_delay,
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())
@@ -924,6 +994,8 @@ enum OutMsg {
     State(Time, Box<(State, StepOutput)>),
     Diagnostics(DiagnosticArray),
     Parameters(raw::ParameterEvent),
+    /// Sensor samples due for delivery at this tick.
+    Sensors(Vec<SensorPending>),
 }
 
 /// The publishers, owned by their own thread: a DDS write that stalls (locks shared with
@@ -936,6 +1008,7 @@ struct Outbox {
     frame_ids: FrameIds,
     thrusters: Vec<ThrusterInfo>,
     fins: Vec<FinInfo>,
+    sensors: Vec<SensorInfo>,
     failures: Arc<AtomicU64>,
     /// Longest publication of one tick, us (as f64 bits).
     max_publish_us: Arc<AtomicU64>,
@@ -962,6 +1035,20 @@ impl Outbox {
                 }
                 OutMsg::Parameters(e) => {
                     let _ = self.parameter_events.publish(e);
+                }
+                OutMsg::Sensors(list) => {
+                    let mut fails = 0;
+                    for p in &list {
+                        if let Some(info) = self.sensors.get(p.index) {
+                            fails += super::sensors::publish(
+                                info,
+                                p,
+                                &self.frames,
+                                &self.frame_ids.world,
+                            );
+                        }
+                    }
+                    self.failures.fetch_add(fails, Ordering::Relaxed);
                 }
             }
         }
@@ -1007,6 +1094,12 @@ impl Outbox {
                 },
             });
         }
+        transforms.extend(super::sensors::static_transforms(
+            &self.sensors,
+            &self.frames,
+            &f.body,
+            stamp,
+        ));
         let _ = p.publish(TFMessage { transforms });
     }
 
@@ -1229,6 +1322,8 @@ struct Loop {
     now_ns: i64,
     /// What became of `realtime_priority` (for /diagnostics).
     realtime: String,
+    /// Sensor samples waiting out their latency.
+    sensor_delay: DelayLine,
 }
 
 /// Loop counters, reported on /diagnostics and in the exit summary.
@@ -1636,6 +1731,14 @@ impl Loop {
             let stamp = self.stamp(epoch_ns, *tick, step_ns);
             self.publish_state(stamp, stats);
             *last_published_stamp = stamp.to_nanos();
+        }
+        // Sensor samples of this tick, stamped now, and those whose latency is over.
+        let stamp = self.stamp(epoch_ns, *tick, step_ns);
+        let due = self
+            .sensor_delay
+            .advance(self.host.sensors().map(|x| x.0), *tick, stamp);
+        if !due.is_empty() {
+            self.send(OutMsg::Sensors(due));
         }
     }
 

@@ -14,6 +14,7 @@ use super::host::{FinInfo, SimHost, ThrusterInfo};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
 use crate::io::timeline::Timeline;
+use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, SimError, Simulator, State, StepOutput};
 use crate::model::thrusters::Orientation;
 use crate::model::Vector3;
@@ -37,6 +38,8 @@ pub struct ScenarioHost {
     /// Simulation time of the last reset: the timeline runs from there.
     timeline_origin_s: f64,
     substeps: u32,
+    /// The vessel's sensors, sampled after every physics step.
+    sensors: SensorSuite,
 }
 
 impl ScenarioHost {
@@ -45,7 +48,10 @@ impl ScenarioHost {
         let timeline = Timeline::new(&scenario);
         let scenario_commands = scenario.initial_commands();
         let environment = scenario.environment.clone();
+        let mut sensors = scenario.build_sensor_suite();
+        sensors.sample_state(sim.state(), &Default::default());
         Ok(Self {
+            sensors,
             effective: scenario_commands.clone(),
             substeps: scenario.substeps().max(1),
             scenario,
@@ -115,8 +121,15 @@ impl SimHost for ScenarioHost {
                 for _ in (k + 1)..self.substeps {
                     self.sim.hold_at_rest();
                 }
+                // The sensors keep their schedule (and see the held craft).
+                for _ in k..self.substeps {
+                    self.sensors
+                        .sample_state(self.sim.state(), &self.sim.last_output().environment);
+                }
                 return Err(e);
             }
+            self.sensors
+                .sample_state(self.sim.state(), &self.sim.last_output().environment);
         }
         Ok(())
     }
@@ -169,6 +182,8 @@ impl SimHost for ScenarioHost {
         self.environment = cfg;
         self.generation += 1;
         self.timeline.restart();
+        self.sensors.restart();
+        self.sensors.sample_state(self.sim.state(), &Default::default());
         self.scenario_commands = self.scenario.initial_commands();
         self.timeline_origin_s = self.sim.time_s();
         Ok(())
@@ -259,6 +274,14 @@ impl SimHost for ScenarioHost {
 
     fn parameters_generation(&self) -> u64 {
         self.generation
+    }
+
+    fn sensors(&self) -> Option<(&SensorSuite, &[String], u32)> {
+        (!self.sensors.is_empty()).then_some((
+            &self.sensors,
+            &self.scenario.sensors.topics[..],
+            self.substeps,
+        ))
     }
 }
 

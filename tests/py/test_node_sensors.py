@@ -228,3 +228,25 @@ def test_sensor_topics_frames_stamps_latency_lever_arm_and_determinism(sim):
         b = [s for _, s in again[topic]]
         n = min(len(a), len(b))
         assert n > 5 and a[:n] == b[:n], topic
+
+
+def test_underwater_gnss_has_no_fix_and_a_dvl_without_bottom_lock_is_silent_and_counted(sim):
+    # The REMUS 100 at 5 m: its GNSS antenna is under water; no water depth: no bottom lock.
+    text = scenario_yaml(mode="faster_than_realtime", factor=2.0, rate_hz=50, vessel="remus100", namespace="/remus")
+    text += "initial: {eta: {down_m: 5.0}}\n"
+    node = sim(text)
+    p = node.peer
+    fix = p.reader("/remus/sensors/gnss/fix", NavSatFix, qos=COLLECT_QOS)
+    dvl = p.reader("/remus/sensors/dvl/twist", TwistWithCovarianceStamped, qos=COLLECT_QOS)
+    depth = p.reader("/remus/sensors/depth/pressure", FluidPressure, qos=COLLECT_QOS)
+    diag = p.reader("/diagnostics", rt.DiagnosticArray, qos=COLLECT_QOS)
+    p.wait_remote("pub", "rt/remus/sensors/dvl/twist")
+    got = Peer.collect({"fix": fix, "dvl": dvl, "depth": depth, "diag": diag}, 3.0)
+    node.stop()
+    assert got["fix"] and all(f.status.status == -1 and math.isnan(f.latitude) for f in got["fix"])
+    assert not got["dvl"], "a DVL with no bottom in reach publishes nothing"
+    # Depth sensor 5 m + its 0.05 m mounting below CO: rho g z above the atmosphere.
+    assert all(abs(d.fluid_pressure - (101_325 + 1026 * 9.81 * 5.05)) < 5_000 for d in got["depth"])
+    values = {kv.key: kv.value for m in got["diag"] for st in m.status for kv in st.values}
+    counts = dict(item.split("=") for item in values["sensor_samples_dropped"].split())
+    assert int(counts["dvl"]) > 0 and int(counts["imu"]) == 0, counts

@@ -1889,7 +1889,7 @@ impl Loop {
         } else {
             None
         };
-        let values = vec![
+        let mut values = vec![
             ("mode", mode.to_string()),
             ("sim_time_s", format!("{:.6}", tick as f64 * step_s)),
             ("real_time_factor", format!("{rtf:.3}")),
@@ -1948,6 +1948,15 @@ impl Loop {
             ("faults", faults),
             ("last_fault", last_fault),
         ];
+        if let Some((suite, _, _)) = self.host.sensors() {
+            // Samples not delivered (outages, a DVL without bottom lock), per sensor.
+            let dropped: Vec<String> = suite
+                .sensors()
+                .iter()
+                .map(|x| format!("{}={}", x.name(), x.dropped))
+                .collect();
+            values.push(("sensor_samples_dropped", dropped.join(" ")));
+        }
         // Stamped with the last published tick, so that the stamp is a /clock value.
         let published = tick - tick % self.plan.publish_every;
         let report = Report {

@@ -184,3 +184,13 @@ def test_a_timeline_outage_shows_no_fix_for_exactly_its_duration(tmp_path):
     assert np.allclose(d["gnss_stamp"][during], 59.8)
     # The other sensors go on.
     assert np.all(d["imu_valid"][1:] == 1)
+
+
+def test_check_lists_the_sensors_with_their_rates_and_topics(tmp_path):
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("vessel: remus100\nsensors:\n  - {name: dvl, rate_hz: 2, topic: nav/dvl}\n")
+    r = subprocess.run([str(sim_binary()), "check", str(scenario)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    line = next(l for l in r.stdout.splitlines() if l.strip().startswith("sensors:"))
+    assert line.strip() == ("sensors: imu (imu, 10 Hz, sensors/imu), depth (pressure, 10 Hz, sensors/depth), "
+                            "dvl (dvl, 2 Hz, nav/dvl), gnss (gnss, 5 Hz, sensors/gnss)")

@@ -71,6 +71,25 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         scenario.timeline.len(),
         plan.describe()
     );
+    let sensors: Vec<String> = scenario
+        .sensors
+        .specs
+        .iter()
+        .zip(&scenario.sensors.topics)
+        .map(|(s, topic)| {
+            format!(
+                "{} ({}, {} Hz, {topic})",
+                s.name,
+                s.parameters.type_name(),
+                sim.rate_hz * sim.substeps.max(1) as f64 / s.steps_per_sample as f64
+            )
+        })
+        .collect();
+    let summary = if sensors.is_empty() {
+        summary
+    } else {
+        format!("{summary}\n  sensors: {}", sensors.join(", "))
+    };
     let origin = scenario.origin.clone();
     let mut host = ScenarioHost::new(scenario)?;
     // `-p` and `--params-file` values are applied (and so validated) here, before any DDS

@@ -9,7 +9,7 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
 seconds="${1:?usage: fuzz/run.sh SECONDS [RUNS] [TARGET...]}"
-runs="${2:-0}"
+runs="${2:--1}"
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(command_cdr wamit_reader mss_json_reader vessel_yaml scenario_yaml)

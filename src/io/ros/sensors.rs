@@ -445,3 +445,32 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
     }
     fails
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::kinematics::rotation_zyx;
+    use nalgebra::{Quaternion as NQ, Vector3 as NV};
+
+    fn apply(q: &Quaternion, v: NV<f64>) -> NV<f64> {
+        UnitQuaternion::from_quaternion(NQ::new(q.w, q.x, q.y, q.z)) * v
+    }
+
+    #[test]
+    fn mounting_on_tf_maps_sensor_axes_as_the_model_does_in_both_conventions() {
+        let m = Mounting {
+            position_m: crate::model::Vector3::new(1.0, 2.0, 3.0),
+            sensor_to_body: rotation_zyx(0.3, -0.4, 1.1),
+        };
+        let flip = |v: NV<f64>| NV::new(v.x, -v.y, -v.z);
+        for v in [NV::x(), NV::y(), NV::z(), NV::new(0.3, -0.7, 0.2)] {
+            let body_frd = m.sensor_to_body * v;
+            // FLU: the FLU version of the sensor axes into the FLU body frame.
+            let q = mounting_rotation(&Frames::new(FrameConvention::EnuFlu), &m);
+            assert!((apply(&q, flip(v)) - flip(body_frd)).norm() < 1e-12);
+            // NED/FRD: as the model.
+            let q = mounting_rotation(&Frames::new(FrameConvention::NedFrd), &m);
+            assert!((apply(&q, v) - body_frd).norm() < 1e-12);
+        }
+    }
+}

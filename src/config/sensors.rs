@@ -460,12 +460,14 @@ pub fn build_sensors(
                 }
                 FaultKind::NoiseScale(s)
             }
-            other => return Err(ferr(
-                "fault",
-                format!(
+            other => {
+                return Err(ferr(
+                    "fault",
+                    format!(
                     "unknown fault `{other}`; expected outage, frozen, bias_step or noise_scale"
                 ),
-            )),
+                ))
+            }
         };
         spec.faults.push(Fault {
             start_s: *at_s,

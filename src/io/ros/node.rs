@@ -28,11 +28,11 @@ use super::commands::{self, parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
 use super::host::{FinInfo, SimHost, ThrusterInfo};
-use super::sensors::{DelayLine, Endpoint, Pending as SensorPending, SensorInfo};
-use crate::model::sensors::suite::SensorParameters;
 use super::messages::*;
+use super::sensors::{DelayLine, Endpoint, Pending as SensorPending, SensorInfo};
 use super::topics::{ros_default, tf_static, Names};
 use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
+use crate::model::sensors::suite::SensorParameters;
 use crate::model::simulator::{State, StepOutput};
 use crate::model::Vector3 as V3;
 

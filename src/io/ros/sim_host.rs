@@ -183,7 +183,8 @@ impl SimHost for ScenarioHost {
         self.generation += 1;
         self.timeline.restart();
         self.sensors.restart();
-        self.sensors.sample_state(self.sim.state(), &Default::default());
+        self.sensors
+            .sample_state(self.sim.state(), &Default::default());
         self.scenario_commands = self.scenario.initial_commands();
         self.timeline_origin_s = self.sim.time_s();
         Ok(())

@@ -3,6 +3,7 @@
 # run each in turn for at most SECONDS (and at most RUNS executions), one at a time.
 #   bash fuzz/run.sh 10                  # smoke: 10 s per target (tests/run_all.sh)
 #   nice -n 19 bash fuzz/run.sh 1800 10000000 [TARGET...]   # the long runs
+#   bash fuzz/run.sh --build-only        # build every target, run none
 # Prints one line per target: executions, seconds, crashes; exits non-zero on a crash (the
 # input is kept in fuzz/artifacts/TARGET/). New corpus entries go to target/fuzz-corpus/.
 set -euo pipefail
@@ -20,6 +21,7 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
 fi
 # Stable Rust: -s none (no -Zsanitizer); coverage instrumentation (sancov) works on stable.
 for t in "${targets[@]}"; do cargo fuzz build -s none --target-dir "$repo/target" "$t"; done
+[ "$seconds" != "--build-only" ] || exit 0
 
 bin="$repo/target/x86_64-unknown-linux-gnu/release"
 status=0

@@ -107,6 +107,17 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
     assert future.result().results[0].successful
     peer.spin_for(2.5)  # /diagnostics is 1 Hz
 
+    def warned(label):
+        return any(m.level == Log.WARN and "no command" in m.msg for m in got[("/rosout", label)])
+    # A command that reached the node before its reader had matched ours is lost, and so is the
+    # watchdog's one warning: command again (each command re-arms the watchdog) until both
+    # readers have the warning, a few times at most.
+    for _ in range(5):
+        if warned("default") and warned("sensor_data"):
+            break
+        cmd.publish(Wrench(force=Vector3(x=10.0)))
+        peer.spin_for(1.6)
+
     counts = {k: len(v) for k, v in got.items()}
     print("messages in 2.5 s:", {f"{t} [{q}]": c for (t, q), c in sorted(counts.items())})
     silent = [k for k, c in counts.items() if c == 0 and k[0] not in ON_EVENT]

@@ -1326,6 +1326,33 @@ struct Loop {
     sensor_delay: DelayLine,
 }
 
+/// The loop's fixed time base: step length and the stamp of tick 0.
+#[derive(Clone, Copy)]
+struct Timebase {
+    step_s: f64,
+    epoch_ns: i64,
+    step_ns: i64,
+}
+
+/// What /diagnostics reports of the loop besides its counters.
+struct LoopStatus<'a> {
+    tick: u64,
+    paused: bool,
+    watchdog: bool,
+    fault: Option<&'a str>,
+}
+
+impl<'a> LoopStatus<'a> {
+    fn new(tick: u64, paused: bool, watchdog: bool, fault: &'a Option<String>) -> Self {
+        Self {
+            tick,
+            paused,
+            watchdog,
+            fault: fault.as_deref(),
+        }
+    }
+}
+
 /// Loop counters, reported on /diagnostics and in the exit summary.
 #[derive(Default)]
 struct Stats {
@@ -1458,6 +1485,11 @@ impl Loop {
         } else {
             0
         };
+        let timebase = Timebase {
+            step_s,
+            epoch_ns,
+            step_ns,
+        };
         // The environment parameters were applied (and validated) by `launch::load`.
         for (name, value) in crate::io::ros::args::resolve_params(
             &self.settings.args.params,
@@ -1516,13 +1548,8 @@ impl Loop {
                 self.publish_diagnostics(
                     &mut stats,
                     &mut last_diag,
-                    tick,
-                    step_s,
-                    epoch_ns,
-                    step_ns,
-                    paused,
-                    watchdog_tripped,
-                    fault.as_deref(),
+                    timebase,
+                    LoopStatus::new(tick, paused, watchdog_tripped, &fault),
                 );
             }
             if paused && !step_once {
@@ -1605,13 +1632,8 @@ impl Loop {
                 self.publish_diagnostics(
                     &mut stats,
                     &mut last_diag,
-                    tick,
-                    step_s,
-                    epoch_ns,
-                    step_ns,
-                    paused,
-                    watchdog_tripped,
-                    fault.as_deref(),
+                    timebase,
+                    LoopStatus::new(tick, paused, watchdog_tripped, &fault),
                 );
             }
             // A `~/step` shows the state it reached (/clock included) even between
@@ -1843,19 +1865,24 @@ impl Loop {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn publish_diagnostics(
         &self,
         stats: &mut Stats,
         last: &mut (Instant, u64),
-        tick: u64,
-        step_s: f64,
-        epoch_ns: i64,
-        step_ns: i64,
-        paused: bool,
-        watchdog: bool,
-        fault: Option<&str>,
+        timebase: Timebase,
+        status: LoopStatus<'_>,
     ) {
+        let Timebase {
+            step_s,
+            epoch_ns,
+            step_ns,
+        } = timebase;
+        let LoopStatus {
+            tick,
+            paused,
+            watchdog,
+            fault,
+        } = status;
         let wall = last.0.elapsed().as_secs_f64();
         let rtf = (tick - last.1) as f64 * step_s / wall;
         let (p50, p99, max) = Jitter::stats(&stats.jitter.window);

@@ -12,8 +12,9 @@ use std::path::Path;
 
 use rao_support::{hst_c33, raos_dir, repo_config, scratch};
 use vessel_sim::config::rao_files::{
-    load_vessel_raos_with_text, read_mss_json, read_wamit_drift, read_wamit_excitation,
-    FirstColumn, VesselWaveConfig, WamitScaling,
+    load_vessel_raos_with_text, parse_mss_json, parse_wamit_drift, parse_wamit_excitation,
+    read_mss_json, read_wamit_drift, read_wamit_excitation, FirstColumn, VesselWaveConfig,
+    WamitScaling,
 };
 use vessel_sim::config::ConfigError;
 use vessel_sim::model::environment::rao::VesselRaos;
@@ -578,4 +579,37 @@ fn wamit_cfg_decides_the_first_column() {
         e.key_path == "waves.first_column" && e.line == Some(7),
         "{e}"
     );
+}
+
+/// The in-memory parsers (what the fuzz targets call) read the same tables as the file
+/// readers, and their errors name the file they are given, with the line.
+#[test]
+fn parsing_text_equals_reading_the_file() {
+    let dir = raos_dir().join("mss_fpso");
+    let s = scaling(1025.0, 9.81);
+    let text3 = fpso("fpso.3");
+    assert_eq!(
+        parse_wamit_excitation(&text3, "fpso.3", &s).unwrap(),
+        read_wamit_excitation(&dir.join("fpso.3"), &s).unwrap()
+    );
+    assert_eq!(
+        parse_wamit_drift(&fpso("fpso.9"), "fpso.9", &s).unwrap(),
+        read_wamit_drift(&dir.join("fpso.9"), &s).unwrap()
+    );
+    let json_path = dir.join("fpso_mss_vessel.json");
+    let name = json_path.display().to_string();
+    let from_text = parse_mss_json(&std::fs::read_to_string(&json_path).unwrap(), &name).unwrap();
+    let from_file = read_mss_json(&json_path).unwrap();
+    assert_eq!(from_text.force, from_file.force);
+    assert_eq!(from_text.drift, from_file.drift);
+    assert_eq!(from_text.source, from_file.source);
+    let garbled = text3.replacen("0.105000E+01", "0.10x000E+01", 1);
+    let e = parse_wamit_excitation(&garbled, "in-memory.3", &s).unwrap_err();
+    assert!(e.file == "in-memory.3" && e.line == Some(1), "{e}");
+    let e = parse_mss_json(
+        "{\"main\": {\"rho\": 1025.0,\n \"g\": -9.81}}",
+        "in-memory.json",
+    )
+    .unwrap_err();
+    assert!(e.file == "in-memory.json" && e.line == Some(2), "{e}");
 }

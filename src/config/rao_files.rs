@@ -59,9 +59,10 @@ use super::ConfigError;
 use crate::model::environment::rao::froude_krylov::{froude_krylov_raos, BoxPontoon};
 use crate::model::environment::rao::VesselRaos;
 
-pub use mss_json::read_mss_json;
+pub use mss_json::{parse_mss_json, read_mss_json};
 pub use wamit::{
-    read_wamit_drift, read_wamit_excitation, FirstColumn, WamitScaling, WAMIT_TO_FOSSEN_SIGN,
+    parse_wamit_drift, parse_wamit_excitation, read_wamit_drift, read_wamit_excitation,
+    FirstColumn, WamitScaling, WAMIT_TO_FOSSEN_SIGN,
 };
 
 /// Which kind of RAO data a vessel file points at.

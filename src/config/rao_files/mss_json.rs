@@ -99,12 +99,18 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
     let file = path.display().to_string();
     let text = crate::config::embedded::read_to_string(path)
         .map_err(|e| ConfigError::new(&file, None, "", format!("cannot read: {e}")))?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
+    parse_mss_json(&text, &file)
+}
+
+/// As `read_mss_json`, from the file's `text`; `file` names it in errors and is the
+/// tables' `source`.
+pub fn parse_mss_json(text: &str, file: &str) -> Result<VesselRaos, ConfigError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
     let v: MssVessel = serde_path_to_error::deserialize(de).map_err(|e| {
         let line = e.inner().line();
         let path = e.path().to_string();
         ConfigError::new(
-            &file,
+            file,
             (line > 0).then_some(line),
             if path == "." { "" } else { &path },
             format!(
@@ -114,7 +120,7 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
             ),
         )
     })?;
-    let err = |key: &str, m: String| ConfigError::new(&file, json_line(&text, key), key, m);
+    let err = |key: &str, m: String| ConfigError::new(file, json_line(text, key), key, m);
     for (k, x) in [("main.rho", v.main.rho), ("main.g", v.main.g)] {
         if !(x.is_finite() && x > 0.0) {
             return Err(err(k, format!("{x} must be a positive number")));
@@ -172,7 +178,7 @@ pub fn read_mss_json(path: &Path) -> Result<VesselRaos, ConfigError> {
         }
     };
     Ok(VesselRaos {
-        source: file,
+        source: file.to_string(),
         rho_kg_m3: v.main.rho,
         g_mps2: v.main.g,
         force,

@@ -98,14 +98,12 @@ struct Row {
 /// Read whitespace-separated numeric rows with exactly `ncols` columns. One leading
 /// title line (WAMIT 7 NUMHDR = 1, it starts with "WAMIT") is skipped.
 fn read_rows(
-    path: &Path,
+    text: &str,
+    file: &str,
     ncols: usize,
     names: &[&str],
     expected: &str,
-) -> Result<(String, Vec<Row>), ConfigError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ConfigError::new(&file, None, "", format!("cannot read: {e}")))?;
+) -> Result<Vec<Row>, ConfigError> {
     let mut rows = Vec::new();
     for (n, raw) in text.lines().enumerate() {
         let line = n + 1;
@@ -125,7 +123,7 @@ fn read_rows(
                 _ => {
                     let col = names.get(c).copied().unwrap_or("extra column");
                     return Err(ConfigError::new(
-                        &file,
+                        file,
                         Some(line),
                         col,
                         format!(
@@ -148,7 +146,7 @@ fn read_rows(
                 )
             };
             return Err(ConfigError::new(
-                &file,
+                file,
                 Some(line),
                 "",
                 format!("{} columns, expected {ncols}: {expected}{hint}", cols.len()),
@@ -158,13 +156,21 @@ fn read_rows(
     }
     if rows.is_empty() {
         return Err(ConfigError::new(
-            &file,
+            file,
             None,
             "",
             format!("no data rows; expected {expected}"),
         ));
     }
-    Ok((file, rows))
+    Ok(rows)
+}
+
+/// The text of a data file, or an error naming it.
+fn read_text(path: &Path) -> Result<(String, String), ConfigError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ConfigError::new(&file, None, "", format!("cannot read: {e}")))?;
+    Ok((file, text))
 }
 
 /// Rows gathered on a (period, heading, mode) grid, checked complete.
@@ -371,23 +377,34 @@ pub fn read_wamit_excitation(
     scaling: &WamitScaling,
 ) -> Result<RaoTable<Complex<f64>>, ConfigError> {
     scaling.check(&path.display().to_string())?;
+    let (file, text) = read_text(path)?;
+    parse_wamit_excitation(&text, &file, scaling)
+}
+
+/// As `read_wamit_excitation`, from the file's `text`; `file` names it in errors.
+pub fn parse_wamit_excitation(
+    text: &str,
+    file: &str,
+    scaling: &WamitScaling,
+) -> Result<RaoTable<Complex<f64>>, ConfigError> {
+    scaling.check(file)?;
     const EXPECTED: &str = "7 columns PER BETA I Mod Pha Re Im (a .2/.3 excitation file)";
     let names = ["PER", "BETA", "I", "Mod", "Pha", "Re", "Im"];
-    let (file, rows) = read_rows(path, 7, &names, EXPECTED)?;
+    let rows = read_rows(text, file, 7, &names, EXPECTED)?;
     let last_line = rows.last().map(|r| r.line).unwrap_or(0);
     let mut parsed = Vec::with_capacity(rows.len());
     for r in &rows {
         let c = &r.cols;
-        let Some(mode) = mode_of(&file, r.line, c[2], false)? else {
+        let Some(mode) = mode_of(file, r.line, c[2], false)? else {
             continue;
         };
-        check_mod(&file, r.line, c[3], c[5], c[6])?;
+        check_mod(file, r.line, c[3], c[5], c[6])?;
         // Mod and Pha (degrees) carry the value, as MSS reads them.
         let x = Complex::from_polar(c[3], c[4].to_radians());
         parsed.push((r.line, c[0], c[1], mode, x));
     }
-    let grid = assemble(&file, &parsed, scaling.first_column, last_line)?;
-    to_fossen(&file, grid, scaling.excitation())
+    let grid = assemble(file, &parsed, scaling.first_column, last_line)?;
+    to_fossen(file, grid, scaling.excitation())
 }
 
 /// Read a WAMIT `.8` (momentum) or `.9` (pressure) mean-drift file into a Fossen-axes SI
@@ -397,17 +414,28 @@ pub fn read_wamit_excitation(
 /// the drift.
 pub fn read_wamit_drift(path: &Path, scaling: &WamitScaling) -> Result<RaoTable<f64>, ConfigError> {
     scaling.check(&path.display().to_string())?;
+    let (file, text) = read_text(path)?;
+    parse_wamit_drift(&text, &file, scaling)
+}
+
+/// As `read_wamit_drift`, from the file's `text`; `file` names it in errors.
+pub fn parse_wamit_drift(
+    text: &str,
+    file: &str,
+    scaling: &WamitScaling,
+) -> Result<RaoTable<f64>, ConfigError> {
+    scaling.check(file)?;
     const EXPECTED: &str = "8 columns PER BETA1 BETA2 I Mod Pha Re Im (a .8/.9 mean-drift file)";
     let names = ["PER", "BETA1", "BETA2", "I", "Mod", "Pha", "Re", "Im"];
-    let (file, rows) = read_rows(path, 8, &names, EXPECTED)?;
+    let rows = read_rows(text, file, 8, &names, EXPECTED)?;
     let last_line = rows.last().map(|r| r.line).unwrap_or(0);
     let mut parsed = Vec::with_capacity(rows.len());
     for r in &rows {
         let c = &r.cols;
-        let Some(mode) = mode_of(&file, r.line, c[3], true)? else {
+        let Some(mode) = mode_of(file, r.line, c[3], true)? else {
             continue;
         };
-        check_mod(&file, r.line, c[4], c[6], c[7])?;
+        check_mod(file, r.line, c[4], c[6], c[7])?;
         if c[1] != c[2] {
             continue;
         }
@@ -415,12 +443,12 @@ pub fn read_wamit_drift(path: &Path, scaling: &WamitScaling) -> Result<RaoTable<
     }
     if parsed.is_empty() {
         return Err(ConfigError::new(
-            &file,
+            file,
             None,
             "BETA2",
             "no unidirectional rows (BETA1 = BETA2)",
         ));
     }
-    let grid = assemble(&file, &parsed, scaling.first_column, last_line)?;
-    to_fossen(&file, grid, scaling.drift())
+    let grid = assemble(file, &parsed, scaling.first_column, last_line)?;
+    to_fossen(file, grid, scaling.drift())
 }

@@ -123,3 +123,15 @@ def state6_from_ned_frd(position_xyz, orientation_xyzw, linear_xyz, angular_xyz)
         p_radps=angular_xyz[0],
         q_radps=angular_xyz[1],
     )
+
+
+def body_vector_frd(xyz, published_ned: bool = False):
+    """A body- or sensor-frame vector as published (FLU by default, FRD with `frames: ned`) in FRD."""
+    x, y, z = xyz
+    return (x, y, z) if published_ned else (x, -y, -z)
+
+
+def world_vector_ned(xyz, published_ned: bool = False):
+    """A world-frame vector as published (ENU by default, NED with `frames: ned`) in NED."""
+    x, y, z = xyz
+    return (x, y, z) if published_ned else (y, x, -z)

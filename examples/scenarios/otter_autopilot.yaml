@@ -14,6 +14,10 @@ ros:
   namespace: /otter
   publish_rate_hz: 20        # the controller's rate: it answers every published tick
 vessel: otter_consistent            # starts at rest at the origin, heading North
+# Where NED (0, 0, 0) lies and the earth's field there (Trondheimsfjorden, WMM): the compass
+# reads magnetic North, so a controller on the sensors needs the declination (3.9 deg East).
+origin: {lat_deg: 63.44, lon_deg: 10.40, height_m: 0.0}
+magnetic_field: {intensity_nt: 51600.0, declination_deg: 3.9, inclination_deg: 74.6}
 environment:
   waves:
     spectrum: jonswap

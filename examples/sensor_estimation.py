@@ -1,0 +1,210 @@
+"""State estimates from the simulator's sensors for the example controllers, instead of the
+ground-truth odometry. Pure Python (no ROS import, no numpy), NED/FRD, SI units, radians;
+the rclpy nodes turn the sensor messages into these calls (`marine_frames` for the axes).
+
+- `CompassGyroGnss` (the Otter): heading by a complementary filter of the tilt-compensated
+  magnetometer heading (roll and pitch from the IMU's AHRS output) and the gyro's Euler yaw
+  rate; surge speed from the GNSS velocity over ground projected on that heading, the
+  antenna's lever-arm velocity omega x r taken out with the gyro.
+- `DepthImu` (the REMUS 100): depth of CO from the absolute pressure (p - p_atm) / (rho g)
+  less the lever arm's depth R(Theta) r, attitude from the AHRS, rates from the gyro.
+
+Both assume the sensor axes aligned with the body axes (the catalogue mounts them so) and
+hold the last sample between samples; `estimate(t)` extrapolates the heading to t with the
+last yaw rate. Equations: ../shared/docs/sensors.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+STANDARD_ATMOSPHERE_PA = 101_325.0
+
+
+def wrap_pi(angle_rad: float) -> float:
+    """Angle folded into [-pi, pi)."""
+    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def tilt_compensated_heading(m_frd, phi_rad: float, theta_rad: float, declination_rad: float = 0.0) -> float:
+    """True heading from a body-frame (FRD) magnetic field: the field levelled by roll and
+    pitch, m_h = R_y(theta) R_x(phi) m, points to magnetic North at -psi_m about down;
+    true heading = magnetic heading + declination (East positive)."""
+    mx, my, mz = m_frd
+    sp, cp = math.sin(phi_rad), math.cos(phi_rad)
+    st, ct = math.sin(theta_rad), math.cos(theta_rad)
+    north = mx * ct + (my * sp + mz * cp) * st
+    east = -(my * cp - mz * sp)
+    return wrap_pi(math.atan2(east, north) + declination_rad)
+
+
+def euler_yaw_rate(phi_rad: float, theta_rad: float, q_radps: float, r_radps: float) -> float:
+    """d psi / dt from the body rates (Fossen 2021, eq. 2.41): (q sin phi + r cos phi) / cos theta."""
+    return (q_radps * math.sin(phi_rad) + r_radps * math.cos(phi_rad)) / math.cos(theta_rad)
+
+
+def lever_arm_velocity(omega_frd, r_frd):
+    """omega x r: the velocity a point at lever arm r has besides the velocity of CO."""
+    p, q, r = omega_frd
+    x, y, z = r_frd
+    return (q * z - r * y, r * x - p * z, p * y - q * x)
+
+
+def lever_arm_depth(r_frd, phi_rad: float, theta_rad: float) -> float:
+    """Down component of R(Theta) r (zyx angles; yaw does not change it)."""
+    x, y, z = r_frd
+    return -math.sin(theta_rad) * x + math.cos(theta_rad) * (math.sin(phi_rad) * y + math.cos(phi_rad) * z)
+
+
+class ComplementaryHeading:
+    """psi from the integrated yaw rate, pulled toward the compass heading with time constant
+    tau: between compass samples psi moves with the rate; each compass sample corrects by
+    (1 - e^(-h/tau)) of the innovation, h being the time since the previous correction.
+    The compass's white noise is averaged over ~tau, the rate's bias is bounded by tau."""
+
+    def __init__(self, time_constant_s: float):
+        self.tau_s = time_constant_s
+        self.psi_rad: float | None = None
+        self._t_s = 0.0
+        self._t_corrected_s: float | None = None
+        self._rate_radps = 0.0
+
+    def _advance(self, t_s: float) -> None:
+        if self.psi_rad is not None and t_s > self._t_s:
+            self.psi_rad = wrap_pi(self.psi_rad + self._rate_radps * (t_s - self._t_s))
+            self._t_s = t_s
+
+    def rate(self, t_s: float, psi_dot_radps: float) -> None:
+        self._advance(t_s)
+        self._rate_radps = psi_dot_radps
+
+    def compass(self, t_s: float, psi_compass_rad: float) -> None:
+        if self.psi_rad is None:
+            self.psi_rad, self._t_s, self._t_corrected_s = psi_compass_rad, t_s, t_s
+            return
+        self._advance(t_s)
+        h = max(t_s - (self._t_corrected_s if self._t_corrected_s is not None else t_s), 0.0)
+        gain = 1.0 - math.exp(-h / self.tau_s) if self.tau_s > 0.0 else 1.0
+        self.psi_rad = wrap_pi(self.psi_rad + gain * wrap_pi(psi_compass_rad - self.psi_rad))
+        self._t_corrected_s = t_s
+
+    def at(self, t_s: float) -> float | None:
+        """The heading extrapolated to t with the last rate (None before the first compass sample)."""
+        if self.psi_rad is None:
+            return None
+        return wrap_pi(self.psi_rad + self._rate_radps * max(t_s - self._t_s, 0.0))
+
+
+@dataclass(frozen=True)
+class SurfaceEstimate:
+    psi_rad: float
+    r_radps: float
+    u_mps: float
+    phi_rad: float
+    theta_rad: float
+
+
+class CompassGyroGnss:
+    """The Otter's estimator: compass + gyro heading, GNSS speed (see the module text)."""
+
+    def __init__(self, declination_rad: float = 0.0, time_constant_s: float = 2.0,
+                 gnss_lever_arm_m=(0.0, 0.0, 0.0)):
+        self.declination_rad = declination_rad
+        self.heading = ComplementaryHeading(time_constant_s)
+        self.gnss_lever_arm_m = tuple(gnss_lever_arm_m)
+        self._phi = self._theta = 0.0
+        self._omega = (0.0, 0.0, 0.0)
+        self._v_ne: tuple[float, float] | None = None
+        self._gnss_has_fix = False
+
+    def imu(self, t_s: float, omega_frd, phi_rad: float | None = None, theta_rad: float | None = None) -> None:
+        """A gyro sample (FRD, rad/s), with the AHRS roll and pitch when it gives them."""
+        if phi_rad is not None and theta_rad is not None:
+            self._phi, self._theta = phi_rad, theta_rad
+        self._omega = tuple(omega_frd)
+        self.heading.rate(t_s, euler_yaw_rate(self._phi, self._theta, self._omega[1], self._omega[2]))
+
+    def magnetometer(self, t_s: float, m_frd) -> None:
+        self.heading.compass(t_s, tilt_compensated_heading(m_frd, self._phi, self._theta, self.declination_rad))
+
+    def gnss_fix(self, has_fix: bool) -> None:
+        """NavSatFix status: without a fix the last velocity is held (and ages)."""
+        self._gnss_has_fix = has_fix
+
+    def gnss_velocity(self, v_north_mps: float, v_east_mps: float) -> None:
+        self._v_ne = (v_north_mps, v_east_mps)
+
+    def ready(self) -> bool:
+        return self.heading.psi_rad is not None and self._v_ne is not None
+
+    def estimate(self, t_s: float) -> SurfaceEstimate | None:
+        psi = self.heading.at(t_s)
+        if psi is None or self._v_ne is None:
+            return None
+        v_n, v_e = self._v_ne
+        # Velocity of the antenna along the bow (level), less omega x r of the antenna.
+        u_antenna = v_n * math.cos(psi) + v_e * math.sin(psi)
+        u = u_antenna - lever_arm_velocity(self._omega, self.gnss_lever_arm_m)[0]
+        return SurfaceEstimate(psi_rad=psi, r_radps=self._omega[2], u_mps=u, phi_rad=self._phi, theta_rad=self._theta)
+
+
+@dataclass(frozen=True)
+class UnderwaterEstimate:
+    down_m: float
+    phi_rad: float
+    theta_rad: float
+    psi_rad: float
+    p_radps: float
+    q_radps: float
+    r_radps: float
+
+
+class DepthImu:
+    """The REMUS 100's estimator: depth from pressure, attitude and rates from the IMU."""
+
+    def __init__(self, depth_sensor_lever_arm_m=(0.0, 0.0, 0.0), water_density_kgpm3: float = 1026.0,
+                 gravity_mps2: float = 9.81, atmospheric_pressure_pa: float = STANDARD_ATMOSPHERE_PA):
+        self.lever_arm_m = tuple(depth_sensor_lever_arm_m)
+        self.rho_g = water_density_kgpm3 * gravity_mps2
+        self.p_atm_pa = atmospheric_pressure_pa
+        self._attitude: tuple[float, float, float] | None = None
+        self._omega = (0.0, 0.0, 0.0)
+        self._sensor_depth_m: float | None = None
+
+    def imu(self, omega_frd, phi_rad: float, theta_rad: float, psi_rad: float) -> None:
+        self._omega = tuple(omega_frd)
+        self._attitude = (phi_rad, theta_rad, psi_rad)
+
+    def pressure(self, pressure_pa: float) -> None:
+        self._sensor_depth_m = (pressure_pa - self.p_atm_pa) / self.rho_g
+
+    def estimate(self) -> UnderwaterEstimate | None:
+        if self._attitude is None or self._sensor_depth_m is None:
+            return None
+        phi, theta, psi = self._attitude
+        down = self._sensor_depth_m - lever_arm_depth(self.lever_arm_m, phi, theta)
+        p, q, r = self._omega
+        return UnderwaterEstimate(down, phi, theta, psi, p, q, r)
+
+
+def quaternion_ned_frd(phi_rad: float, theta_rad: float, psi_rad: float):
+    """q(NED <- FRD) of zyx Euler angles, as (x, y, z, w)."""
+    cr, sr = math.cos(0.5 * phi_rad), math.sin(0.5 * phi_rad)
+    cp, sp = math.cos(0.5 * theta_rad), math.sin(0.5 * theta_rad)
+    cy, sy = math.cos(0.5 * psi_rad), math.sin(0.5 * psi_rad)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+
+
+def _qmul(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+def quaternion_enu_flu(phi_rad: float, theta_rad: float, psi_rad: float):
+    """q(ENU <- FLU) of NED/FRD zyx angles: q(ENU <- NED) q(NED <- FRD) q(FRD <- FLU), (x, y, z, w)."""
+    h = math.sqrt(0.5)
+    return _qmul(_qmul((h, h, 0.0, 0.0), quaternion_ned_frd(phi_rad, theta_rad, psi_rad)), (1.0, 0.0, 0.0, 0.0))

@@ -1,33 +1,13 @@
 //! A step allocates nothing: counted by a global allocator around 10,000 steps of each
 //! catalogue vessel (thrusters, tau, current, quaternion attitude, masked C_A).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod alloc_support;
 
+use alloc_support::count_allocations;
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::{Environment, EnvironmentSample};
 use vessel_sim::model::simulator::{Commands, Simulator, State};
 use vessel_sim::model::{Vector3, Vector6};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn steps_do_not_allocate() {
@@ -54,20 +34,15 @@ fn steps_do_not_allocate() {
             ..Default::default()
         };
         sim.step(&c).unwrap();
-        let before = ALLOCS.load(Ordering::SeqCst);
-        for k in 0..10_000 {
-            if k % 2 == 0 {
-                sim.step(&c).unwrap();
-            } else {
-                sim.step_with_sample(&c, sample.clone()).unwrap();
+        let ((), n) = count_allocations(|| {
+            for k in 0..10_000 {
+                if k % 2 == 0 {
+                    sim.step(&c).unwrap();
+                } else {
+                    sim.step_with_sample(&c, sample.clone()).unwrap();
+                }
             }
-        }
-        let after = ALLOCS.load(Ordering::SeqCst);
-        assert_eq!(
-            after - before,
-            0,
-            "{name}: {} allocations in 10,000 steps",
-            after - before
-        );
+        });
+        assert_eq!(n, 0, "{name}: {n} allocations in 10,000 steps");
     }
 }

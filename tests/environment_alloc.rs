@@ -3,41 +3,14 @@
 //! gusts and wander, spread sea, 3-D Gauss-Markov current, zero-speed current load) is
 //! sampled. The RAO wave-load model's own evaluation is the RAO engineer's to check.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod alloc_support;
+
+use alloc_support::count_allocations;
 use vessel_sim::config::environment::{
     build_environment_with_current_load, EnvironmentConfig, VesselCurrentLoadConfig,
     VesselWindConfig,
 };
 use vessel_sim::model::Vector6;
-
-struct Counting;
-
-thread_local! {
-    static WATCHING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if WATCHING.with(|w| w.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if WATCHING.with(|w| w.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        System.realloc(ptr, layout, new_size)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 const SCENARIO: &str = "\
 environment:
@@ -78,19 +51,16 @@ fn sample_does_not_allocate() {
         build_environment_with_current_load(&cfg, Some(&wind), Some(&load), None, 9, "s", SCENARIO)
             .unwrap();
     let nu = Vector6::new(2.0, 0.1, 0.0, 0.0, 0.0, 0.01);
-    let mut check = 0.0;
-    WATCHING.with(|w| w.set(true));
-    for i in 0..1000 {
-        let t = i as f64 * 0.05;
-        let eta = Vector6::new(2.0 * t, 0.1 * t, 0.0, 0.0, 0.0, 0.3);
-        let s = env.sample(t, &eta, &nu);
-        check += s.wave_elevation_m + s.tau_wind[1] + s.current_ned_mps[0] + s.tau_current[0];
-    }
-    WATCHING.with(|w| w.set(false));
+    let (check, n) = count_allocations(|| {
+        let mut check = 0.0;
+        for i in 0..1000 {
+            let t = i as f64 * 0.05;
+            let eta = Vector6::new(2.0 * t, 0.1 * t, 0.0, 0.0, 0.0, 0.3);
+            let s = env.sample(t, &eta, &nu);
+            check += s.wave_elevation_m + s.tau_wind[1] + s.current_ned_mps[0] + s.tau_current[0];
+        }
+        check
+    });
     assert!(check.is_finite());
-    assert_eq!(
-        COUNT.with(|c| c.get()),
-        0,
-        "allocations inside Environment::sample"
-    );
+    assert_eq!(n, 0, "{n} allocations inside Environment::sample");
 }

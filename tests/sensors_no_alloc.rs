@@ -1,31 +1,13 @@
 //! A physics step with the sensors sampled after it allocates nothing: counted by a global
 //! allocator around 10,000 steps of each catalogue vessel with its whole sensor suite.
 
-use std::alloc::{GlobalAlloc, Layout, System};
+mod alloc_support;
+
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+
+use alloc_support::count_allocations;
 
 use vessel_sim::config::scenario::Scenario;
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn steps_with_sensors_do_not_allocate() {
@@ -43,12 +25,12 @@ fn steps_with_sensors_do_not_allocate() {
         let c = s.initial_commands();
         sim.step(&c).unwrap();
         suite.sample_state(sim.state(), &sim.last_output().environment);
-        let before = ALLOCS.load(Ordering::SeqCst);
-        for _ in 0..10_000 {
-            sim.step(&c).unwrap();
-            suite.sample_state(sim.state(), &sim.last_output().environment);
-        }
-        let n = ALLOCS.load(Ordering::SeqCst) - before;
+        let ((), n) = count_allocations(|| {
+            for _ in 0..10_000 {
+                sim.step(&c).unwrap();
+                suite.sample_state(sim.state(), &sim.last_output().environment);
+            }
+        });
         assert_eq!(
             n, 0,
             "{vessel}: {n} allocations in 10,000 steps with sensors"

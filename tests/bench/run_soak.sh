@@ -5,6 +5,4 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 py="${VESSEL_SIM_VENV:-$repo/.venv}/bin/python"
 cargo build --release --manifest-path "$repo/Cargo.toml"
-exec unshare -n bash -c '
-  ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
-  exec "$0" "$@"' "$py" "$repo/tests/bench/soak.py" "${1:-24}" ${2:+"$2"}
+exec bash "$repo/tests/netns.sh" "$py" "$repo/tests/bench/soak.py" "${1:-24}" ${2:+"$2"}

@@ -1,8 +1,10 @@
 """Sensors over DDS, read by an independent peer (cyclonedds): each sensor's topic, type,
 frame id and stamps, its mounting on /tf_static, its latency as stamp against the tick it
 arrives with (lockstep, so delivery is pinned to a tick), an IMU at a lever arm against a
-reconstruction from the published odometry and acceleration, and the same seed giving
-identical sensor streams."""
+reconstruction from the published odometry and acceleration, the same seed giving
+identical sensor streams, `~/reset` restarting every sensor's stream from the seed, and the
+`ned_frd` convention publishing the same measurements in NED/FRD axes and `_frd` frames."""
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -250,3 +252,128 @@ def test_underwater_gnss_has_no_fix_and_a_dvl_without_bottom_lock_is_silent_and_
     values = {kv.key: kv.value for m in got["diag"] for st in m.status for kv in st.values}
     counts = dict(item.split("=") for item in values["sensor_samples_dropped"].split())
     assert int(counts["dvl"]) > 0 and int(counts["imu"]) == 0, counts
+
+
+def lockstep_record(sim, ticks, frames="enu_flu", reset_at=None, seed=1):
+    """Lockstep run of the sensor scenario, answering every tick with one constant wrench;
+    with `reset_at`, `~/reset` is called while the node waits for tick `reset_at`'s answer.
+    Returns {topic: [samples]} and the /tf_static transforms by child frame."""
+    text = scenario_yaml(mode="lockstep", rate_hz=20, vessel="otter_consistent", seed=seed,
+                         ros_extra=f"frames: {frames}",
+                         environment="wind: {speed_mps: 5.0, direction_from_deg: 90.0}") + SENSORS
+    node = sim(text)
+    p = node.peer
+    readers = {topic: p.reader(f"{NS}/{topic}", cls, qos=COLLECT_QOS) for topic, cls, *_ in TOPICS}
+    odom = p.reader(f"{NS}/odom", rt.Odometry, qos=COLLECT_QOS)
+    tf_static = p.reader("/tf_static", rt.TFMessage, qos=TF_STATIC_QOS)
+    cmd = p.writer(f"{NS}/cmd_wrench_stamped", rt.WrenchStamped)
+    reset = p.service_client(f"{NS}/vessel_sim/reset", rt.TriggerRequest, rt.TriggerResponse)
+    for r in (*readers.values(), odom, cmd):
+        Peer.wait_matched(r)
+    got = {topic: [] for topic in readers}
+    yaw_nm = 15.0 if frames == "enu_flu" else -15.0  # the same turn to port: the torque is FLU or FRD
+    tick = -1
+    deadline = time.monotonic() + 60
+    while tick < ticks:
+        for topic, r in readers.items():
+            got[topic].extend(r.take(N=100))
+        fresh = [s for s in odom.take(N=10) if stamp_ns(s.header.stamp) // STEP_NS > tick]
+        if not fresh:
+            assert time.monotonic() < deadline, "lockstep stalled"
+            time.sleep(0.0005)
+            continue
+        o = fresh[-1]
+        tick = stamp_ns(o.header.stamp) // STEP_NS
+        if tick == reset_at:
+            # The node waits for this tick's answer: no tick passes while the reset is served
+            # (a repeated request resets the same instant again).
+            assert p.call(reset, rt.TriggerRequest()).success
+        cmd.write(rt.WrenchStamped(header=rt.Header(stamp=o.header.stamp, frame_id=o.child_frame_id),
+                                   wrench=rt.Wrench(force=rt.Vector3(60.0, 0.0, 0.0), torque=rt.Vector3(0.0, 0.0, yaw_nm))))
+    time.sleep(0.2)
+    for topic, r in readers.items():
+        got[topic].extend(r.take(N=100))
+    statics = {tr.child_frame_id: tr for m in Peer.take_until(tf_static, timeout=5.0) for tr in m.transforms}
+    node.stop()
+    return got, statics
+
+
+def reading(s):
+    """A sensor message without its header: what it measured."""
+    return dataclasses.replace(s, header=rt.Header())
+
+
+def test_reset_restarts_every_sensor_stream_from_the_seed(sim):
+    # Reset at tick 50 (2.5 s): after it, the n-th sample of each sensor is bit-identical to
+    # its n-th sample of the run, stamped t_reset + n period; samples measured before the
+    # reset and still in their latency are delivered after it with their own stamps.
+    k_reset, ticks = 50, 100
+    got, _ = lockstep_record(sim, ticks, reset_at=k_reset)
+    t_reset = k_reset * STEP_NS
+    for topic, _cls, _name, period, latency in TOPICS:
+        p_ns = int(round(period * 1e9))
+        samples = sorted(got[topic], key=lambda s: stamp_ns(s.header.stamp))
+        before = [s for s in samples if stamp_ns(s.header.stamp) <= t_reset]
+        after = [s for s in samples if stamp_ns(s.header.stamp) > t_reset]
+        # Every sample measured before the reset arrived, the last ones (in flight) after it.
+        assert [stamp_ns(s.header.stamp) for s in before] == list(range(p_ns, t_reset + 1, p_ns)), topic
+        n = min(len(after), len(before))
+        assert n >= int((ticks - k_reset) * STEP_NS / p_ns - latency / period) - 1, (topic, n)
+        after = after[:n]
+        assert [stamp_ns(s.header.stamp) - t_reset for s in after] == [stamp_ns(s.header.stamp) for s in before[:n]], topic
+        assert [reading(s) for s in after] == [reading(s) for s in before[:n]], topic
+        assert len({str(reading(s)) for s in before}) > 1, f"{topic}: a stream that changes"
+
+
+def test_ned_frd_sensor_messages_are_the_enu_flu_ones_in_ned_frd_axes(sim):
+    # The same seed and commands in lockstep, published once in each convention: every
+    # vector flips (x, y, z)_FLU = (x, -y, -z)_FRD, world vectors (x, y, z)_ENU = (E, N, -D),
+    # orientations R_ned_frd = A R_enu_flu B; scalars and covariances unchanged.
+    enu, enu_tf = lockstep_record(sim, 40, frames="enu_flu")
+    ned, ned_tf = lockstep_record(sim, 40, frames="ned_frd")
+    a = np.array([[0, 1, 0], [1, 0, 0], [0, 0, -1]])
+    b = np.diag([1, -1, -1])
+
+    def flip(v):
+        return np.array([v.x, -v.y, -v.z])
+
+    for topic, _cls, name, *_ in TOPICS:
+        by_stamp = {stamp_ns(s.header.stamp): s for s in enu[topic]}
+        pairs = [(by_stamp[stamp_ns(s.header.stamp)], s) for s in ned[topic] if stamp_ns(s.header.stamp) in by_stamp]
+        assert len(pairs) >= 3, (topic, len(pairs))
+        for e, n in pairs:
+            assert n.header.frame_id == ("world_ned" if name is None else f"otter/{name}_frd"), n.header.frame_id
+            if isinstance(n, Imu):
+                assert np.array_equal(vec(n.linear_acceleration), flip(e.linear_acceleration)), topic
+                assert np.array_equal(vec(n.angular_velocity), flip(e.angular_velocity)), topic
+                assert n.orientation_covariance == e.orientation_covariance, topic
+                assert n.linear_acceleration_covariance == e.linear_acceleration_covariance, topic
+                if n.orientation_covariance[0] >= 0.0:
+                    assert np.allclose(quat_matrix(n.orientation), a @ quat_matrix(e.orientation) @ b, atol=1e-12), topic
+            elif isinstance(n, NavSatFix):
+                assert reading(n) == reading(e), topic
+            elif isinstance(n, MagneticField):
+                assert np.array_equal(vec(n.magnetic_field), flip(e.magnetic_field)), topic
+            elif isinstance(n, FluidPressure):
+                assert reading(n) == reading(e), topic
+            elif isinstance(n, TwistWithCovarianceStamped):
+                lin_n, lin_e = vec(n.twist.twist.linear), vec(e.twist.twist.linear)
+                want = a @ lin_e if name is None else flip(e.twist.twist.linear)  # gnss vel: world
+                assert np.array_equal(lin_n, want), topic
+                assert list(n.twist.covariance) == list(e.twist.covariance), topic
+            else:  # the wind sensor's Vector3Stamped
+                assert np.array_equal(vec(n.vector), flip(e.vector)), topic
+    # Signs in NED/FRD, from physics: level and nearly at rest the accelerometer reads -g
+    # along z (down), the northern-hemisphere field points down (+z), ahead is +x.
+    first = sorted(ned["sensors/imu/imu"], key=lambda s: stamp_ns(s.header.stamp))[0]
+    assert abs(first.linear_acceleration.z + G) < 0.1, first.linear_acceleration
+    assert all(s.magnetic_field.z > 0 for s in ned["sensors/compass/magnetic_field"])
+    assert ned["sensors/dvl/twist"][-1].twist.twist.linear.x > 0.1
+    # /tf_static: the mountings from base_link_frd at the lever arm as the vessel file gives it (FRD).
+    for name, r in [("imu_arm", (1.0, 0.4, -0.5)), ("depth", (0.0, 0.0, 0.2)), ("gnss", (-0.3, 0.0, -0.8))]:
+        tr = ned_tf[f"otter/{name}_frd"]
+        assert tr.header.frame_id == "otter/base_link_frd"
+        tt = tr.transform.translation
+        assert (tt.x, tt.y, tt.z) == r, name
+        te = enu_tf[f"otter/{name}"].transform.translation
+        assert (te.x, te.y, te.z) == (r[0], -r[1], -r[2]), name

@@ -36,6 +36,9 @@ pub struct RosConfig {
     pub service_mapping: ServiceMappingChoice,
     /// Publish /tf and /tf_static.
     pub publish_tf: bool,
+    /// Rate of the rviz2 markers (`markers/*`), Hz of simulation time, at most 10 per
+    /// wall second; 0 turns them off. Must not exceed `publish_rate_hz`.
+    pub markers_rate_hz: f64,
 }
 
 impl Default for RosConfig {
@@ -53,6 +56,7 @@ impl Default for RosConfig {
             command_timeout_s: 1.0,
             service_mapping: ServiceMappingChoice::Auto,
             publish_tf: true,
+            markers_rate_hz: 5.0,
         }
     }
 }
@@ -108,6 +112,18 @@ impl RosConfig {
             return Err(err(
                 "publish_rate_hz",
                 format!("must be > 0 Hz, got {}", self.publish_rate_hz),
+            ));
+        }
+        if !(self.markers_rate_hz.is_finite()
+            && self.markers_rate_hz >= 0.0
+            && self.markers_rate_hz <= self.publish_rate_hz)
+        {
+            return Err(err(
+                "markers_rate_hz",
+                format!(
+                    "expected 0 (off) up to publish_rate_hz = {} Hz, got {}",
+                    self.publish_rate_hz, self.markers_rate_hz
+                ),
             ));
         }
         if !(self.command_timeout_s.is_finite() && self.command_timeout_s > 0.0) {

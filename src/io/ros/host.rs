@@ -18,6 +18,8 @@ pub struct ThrusterInfo {
     pub position_frd_m: Vector3,
     /// Thrust direction in BODY (FRD) at zero azimuth, unit.
     pub direction_frd: Vector3,
+    /// The larger bollard |thrust| at its speed limits, N (the markers' scale).
+    pub max_thrust_n: f64,
 }
 
 /// What the node needs to know about one fin (vessel file order).
@@ -77,4 +79,25 @@ pub trait SimHost: Send {
     fn sensors(&self) -> Option<(&crate::model::sensors::SensorSuite, &[String], u32)> {
         None
     }
+    /// The vessel file as read (for robot_description); None if the host has none.
+    fn vessel_config(&self) -> Option<&crate::config::vessel::VesselConfig> {
+        None
+    }
+    /// The sea as the last environment sample saw it (for the wave markers); None in calm
+    /// water or if the host cannot tell.
+    fn wave_surface(&self) -> Option<WaveSurface<'_>> {
+        None
+    }
+}
+
+/// The wave field and where and when the last environment sample read it: the elevation
+/// there is `ramp * field.elevation(time_s, north_m, east_m)`, the published one.
+#[derive(Clone, Copy, Debug)]
+pub struct WaveSurface<'a> {
+    pub field: &'a crate::model::environment::waves::WaveField,
+    /// The start-up ramp's factor at `time_s`.
+    pub ramp: f64,
+    pub time_s: f64,
+    pub north_m: f64,
+    pub east_m: f64,
 }

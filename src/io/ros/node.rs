@@ -28,6 +28,7 @@ use super::commands::{self, parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
 use super::host::{FinInfo, SimHost, ThrusterInfo};
+use super::robot_description::StringMsg;
 use super::messages::*;
 use super::sensors::{DelayLine, Endpoint, Pending as SensorPending, SensorInfo};
 use super::topics::{ros_default, tf_static, Names};
@@ -456,6 +457,55 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         settings.ros.frames,
     )?;
 
+    // robot_description once (transient local: late joiners get it) and the markers.
+    let robot_description = match host.vessel_config() {
+        Some(vessel) => {
+            let p: Publisher<StringMsg> = publisher(
+                &mut node,
+                &names,
+                "robot_description",
+                &tf_static(),
+                &mut published,
+            )?;
+            let sensor_frames = super::sensors::static_transforms(
+                &sensor_infos,
+                &frames,
+                &plan.frames.body,
+                Time::default(),
+            );
+            let data = super::robot_description::urdf(
+                vessel,
+                &frames,
+                &plan.frames,
+                &thrusters,
+                &host.fins(),
+                &sensor_frames,
+            );
+            let _ = p.publish(StringMsg { data });
+            Some(p)
+        }
+        None => None,
+    };
+    let markers = super::markers::start(
+        &mut node,
+        &names,
+        &qos,
+        &mut published,
+        super::markers::Scene::new(
+            host.vessel_config(),
+            frames,
+            plan.frames.clone(),
+            thrusters.clone(),
+        ),
+        settings.ros.markers_rate_hz,
+        settings.ros.publish_rate_hz,
+        plan.publish_every,
+    )?;
+    let (marker_feed, marker_thread) = match markers {
+        Some((feed, thread)) => (Some(feed), Some(thread)),
+        None => (None, None),
+    };
+
     // --- commands -------------------------------------------------------------------
     let fins = host.fins();
     let shared = Shared::new(thrusters.len(), fins.len());
@@ -719,6 +769,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         now_ns: 0,
         realtime: String::new(),
         sensor_delay,
+        markers: marker_feed,
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())
@@ -728,6 +779,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         .map_err(|_| "the simulation loop panicked".to_string())?;
     // The loop dropped its sender: the publisher drains what is queued and ends.
     let outbox = publisher_thread.join();
+    let marker_pubs = marker_thread.map(|t| t.join());
     // The last tick's samples are written, but RustDDS sends them later from its event loop,
     // and drops what a removed writer has not sent (a recorder missed the last tick in 2 of 4
     // runs on a loaded machine). A datagram lost on the way is repaired only after the
@@ -737,6 +789,8 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         std::thread::sleep(EXIT_LINGER);
     }
     drop(outbox);
+    drop(marker_pubs);
+    drop(robot_description);
     drop(node);
     runtime.shutdown_timeout(Duration::from_millis(200));
     result
@@ -1324,6 +1378,8 @@ struct Loop {
     realtime: String,
     /// Sensor samples waiting out their latency.
     sensor_delay: DelayLine,
+    /// Snapshots for the marker thread, on marker ticks.
+    markers: Option<super::markers::MarkerFeed>,
 }
 
 /// The loop's fixed time base: step length and the stamp of tick 0.
@@ -1753,6 +1809,9 @@ impl Loop {
             let stamp = self.stamp(epoch_ns, *tick, step_ns);
             self.publish_state(stamp, stats);
             *last_published_stamp = stamp.to_nanos();
+            if let Some(m) = &mut self.markers {
+                m.after_tick(&*self.host, *tick, stamp);
+            }
         }
         // Sensor samples of this tick, stamped now, and those whose latency is over.
         let stamp = self.stamp(epoch_ns, *tick, step_ns);

@@ -10,7 +10,7 @@
 use ros2_client::ParameterValue;
 
 use super::commands::CommandLimits;
-use super::host::{FinInfo, SimHost, ThrusterInfo};
+use super::host::{FinInfo, SimHost, ThrusterInfo, WaveSurface};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
 use crate::io::timeline::Timeline;
@@ -40,6 +40,8 @@ pub struct ScenarioHost {
     substeps: u32,
     /// The vessel's sensors, sampled after every physics step.
     sensors: SensorSuite,
+    /// Time and NED north, east of the last environment sample (a step's start).
+    sample_at: [f64; 3],
 }
 
 impl ScenarioHost {
@@ -62,6 +64,7 @@ impl ScenarioHost {
             overrides: Vec::new(),
             generation: 0,
             timeline_origin_s: 0.0,
+            sample_at: [0.0; 3],
         })
     }
 
@@ -115,6 +118,8 @@ impl SimHost for ScenarioHost {
                 &sc.fin_angle_rad,
                 fin_set,
             );
+            let s = self.sim.state();
+            self.sample_at = [s.time_s, s.eta[0], s.eta[1]];
             if let Err(e) = self.sim.step(&self.effective) {
                 // The rest of the tick passes with the craft held at its last finite pose.
                 self.sim.hold_at_rest();
@@ -202,6 +207,11 @@ impl SimHost for ScenarioHost {
                     Orientation::Fixed { direction } => *direction,
                     Orientation::Azimuth { .. } => Vector3::new(1.0, 0.0, 0.0),
                 },
+                max_thrust_n: t
+                    .curve
+                    .thrust_n(t.speed_max)
+                    .abs()
+                    .max(t.curve.thrust_n(t.speed_min).abs()),
             })
             .collect()
     }
@@ -275,6 +285,22 @@ impl SimHost for ScenarioHost {
 
     fn parameters_generation(&self) -> u64 {
         self.generation
+    }
+
+    fn vessel_config(&self) -> Option<&crate::config::vessel::VesselConfig> {
+        Some(&self.scenario.vessel.config)
+    }
+
+    fn wave_surface(&self) -> Option<WaveSurface<'_>> {
+        let env = self.sim.environment();
+        let [time_s, north_m, east_m] = self.sample_at;
+        env.waves().map(|w| WaveSurface {
+            field: &w.field,
+            ramp: env.ramp_factor(time_s),
+            time_s,
+            north_m,
+            east_m,
+        })
     }
 
     fn sensors(&self) -> Option<(&SensorSuite, &[String], u32)> {

@@ -12,10 +12,16 @@ the rclpy nodes turn the sensor messages into these calls (`marine_frames` for t
 Both assume the sensor axes aligned with the body axes (the catalogue mounts them so) and
 hold the last sample between samples; `estimate(t)` extrapolates the heading to t with the
 last yaw rate. Equations: ../shared/docs/sensors.md.
+
+`TickGate` makes a lockstep run deterministic: the simulator delivers a tick's samples after
+that tick's /clock, so which of them a controller has seen when it answers depends on timing;
+the gate hands the estimator, at tick t, exactly the samples stamped before t - latency (all
+delivered with earlier ticks), in stamp order.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass
 
@@ -208,3 +214,26 @@ def quaternion_enu_flu(phi_rad: float, theta_rad: float, psi_rad: float):
     """q(ENU <- FLU) of NED/FRD zyx angles: q(ENU <- NED) q(NED <- FRD) q(FRD <- FLU), (x, y, z, w)."""
     h = math.sqrt(0.5)
     return _qmul(_qmul((h, h, 0.0, 0.0), quaternion_ned_frd(phi_rad, theta_rad, psi_rad)), (1.0, 0.0, 0.0, 0.0))
+
+
+class TickGate:
+    """Samples held until a tick releases them: at tick t (ns) those stamped before
+    t - latency, in order of stamp, then of `rank` (a fixed order of the sensors, so that
+    samples of one instant are used in the same order whatever order they arrived in)."""
+
+    def __init__(self, latency_s: float = 0.0):
+        self.latency_ns = int(round(latency_s * 1e9))
+        self._held: list[tuple[int, int, int, object]] = []
+        self._seq = 0
+
+    def add(self, stamp_ns: int, rank: int, apply) -> None:
+        self._seq += 1
+        heapq.heappush(self._held, (stamp_ns, rank, self._seq, apply))
+
+    def release(self, tick_ns: int) -> int:
+        """Apply the samples due at tick `tick_ns`; returns how many."""
+        n = 0
+        while self._held and self._held[0][0] < tick_ns - self.latency_ns:
+            heapq.heappop(self._held)[3]()
+            n += 1
+        return n

@@ -15,13 +15,15 @@ State, by `use_sensors`:
   `sensors/compass/magnetic_field` and the gyro of `sensors/imu/imu` (roll and pitch from its
   AHRS output) through a complementary filter, surge speed from `sensors/gnss/vel` (with
   `sensors/gnss/fix` for the fix status). Each `/clock` message is a tick: the command uses
-  the samples delivered before it (a sample comes after the tick it is delivered with), and
-  the estimate is published on `estimate` (nav_msgs/Odometry: orientation and twist, no
-  position). Until the first compass and GNSS velocity samples the propellers stop.
+  the samples stamped before tick - sensor_latency_s (delivered with earlier ticks: a tick's
+  own samples come after its /clock), so a lockstep run is deterministic; the estimate is
+  published on `estimate` (nav_msgs/Odometry: orientation and twist, no position). Until the
+  first compass and GNSS velocity samples the propellers stop.
 Parameters: heading_deg (NED, clockwise from North), speed_mps, frames (`enu` or `ned`, as
 the simulator publishes), use_sensors, declination_deg (local magnetic declination, East
 positive), heading_time_constant_s (compass weight of the filter), gnss_antenna_m (antenna
-lever arm from CO, FRD, m: the Otter's mast).
+lever arm from CO, FRD, m: the Otter's mast), sensor_latency_s (the largest `latency_s` of
+those sensors in the scenario; the catalogue's: 0).
 """
 
 import math
@@ -48,6 +50,10 @@ def seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+def nanoseconds(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
 class OtterAutopilotNode(Node):
     def __init__(self):
         super().__init__("otter_autopilot")
@@ -58,6 +64,7 @@ class OtterAutopilotNode(Node):
         self.declare_parameter("declination_deg", 0.0)
         self.declare_parameter("heading_time_constant_s", 2.0)
         self.declare_parameter("gnss_antenna_m", [-0.3, 0.0, -0.8])
+        self.declare_parameter("sensor_latency_s", 0.0)
         self.law = HeadingSpeedAutopilot()
         self._apply_setpoint()
         self.add_on_set_parameters_callback(self._on_params)
@@ -69,6 +76,7 @@ class OtterAutopilotNode(Node):
                 declination_rad=math.radians(self.get_parameter("declination_deg").value),
                 time_constant_s=self.get_parameter("heading_time_constant_s").value,
                 gnss_lever_arm_m=list(self.get_parameter("gnss_antenna_m").value))
+            self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
             self.estimate_pub = self.create_publisher(Odometry, "estimate", 10)
             self.world_frame = ""
             # The sensors first: a tick waiting beside a sample is taken after it.
@@ -116,24 +124,28 @@ class OtterAutopilotNode(Node):
             to6 = marine_frames.state6_from_ned_frd if self.ned else marine_frames.state6_from_enu_flu
             a = to6((0.0, 0.0, 0.0), (q.x, q.y, q.z, q.w), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
             phi, theta = a.phi_rad, a.theta_rad
-        self.nav.imu(seconds(msg.header.stamp), omega, phi, theta)
+        t = msg.header.stamp
+        self.gate.add(nanoseconds(t), 0, lambda: self.nav.imu(seconds(t), omega, phi, theta))
 
     def _on_magnetic_field(self, msg):
-        m = msg.magnetic_field
-        self.nav.magnetometer(seconds(msg.header.stamp), marine_frames.body_vector_frd((m.x, m.y, m.z), self.ned))
+        m, t = msg.magnetic_field, msg.header.stamp
+        m_frd = marine_frames.body_vector_frd((m.x, m.y, m.z), self.ned)
+        self.gate.add(nanoseconds(t), 1, lambda: self.nav.magnetometer(seconds(t), m_frd))
 
     def _on_fix(self, msg):
-        self.nav.gnss_fix(msg.status.status >= NavSatStatus.STATUS_FIX)
+        has_fix = msg.status.status >= NavSatStatus.STATUS_FIX
+        self.gate.add(nanoseconds(msg.header.stamp), 2, lambda: self.nav.gnss_fix(has_fix))
 
     def _on_gnss_vel(self, msg):
         v = msg.twist.twist.linear
         n, e, _ = marine_frames.world_vector_ned((v.x, v.y, v.z), self.ned)
-        self.nav.gnss_velocity(n, e)
+        self.gate.add(nanoseconds(msg.header.stamp), 3, lambda: self.nav.gnss_velocity(n, e))
         self.world_frame = msg.header.frame_id
 
     def _on_clock(self, msg):
         stamp = msg.clock
         t_s = seconds(stamp)
+        self.gate.release(nanoseconds(stamp))
         est = self.nav.estimate(t_s)
         if est is None:
             self._command(stamp, (0.0, 0.0))

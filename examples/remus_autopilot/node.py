@@ -14,12 +14,14 @@ State, by `use_sensors`:
   `sensors/depth/pressure` (sensor_msgs/FluidPressure, (p - p_atm) / (rho g) less the
   sensor's lever arm at the AHRS pitch and roll), attitude from the AHRS orientation and rates
   from the gyro of `sensors/imu/imu`. Each `/clock` message is a tick, answered with the
-  samples delivered before it; the estimate goes on `estimate` (nav_msgs/Odometry: depth as
+  samples stamped before tick - sensor_latency_s (delivered with earlier ticks), so a
+  lockstep run is deterministic; the estimate goes on `estimate` (nav_msgs/Odometry: depth as
   position z, orientation, angular rates). Until the first IMU and pressure samples the fins
   stay neutral.
 Parameters: depth_m, heading_deg (NED, clockwise from North), frames (`enu` or `ned`, as the
 simulator publishes), use_sensors, depth_sensor_m (the pressure port's lever arm from CO,
-FRD, m), water_density_kgpm3, gravity_mps2, atmospheric_pressure_pa.
+FRD, m), water_density_kgpm3, gravity_mps2, atmospheric_pressure_pa, sensor_latency_s (the
+largest `latency_s` of those sensors in the scenario; the catalogue's: 0).
 """
 
 import math
@@ -45,6 +47,10 @@ def seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+def nanoseconds(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
 class RemusAutopilotNode(Node):
     def __init__(self):
         super().__init__("remus_autopilot")
@@ -56,6 +62,7 @@ class RemusAutopilotNode(Node):
         self.declare_parameter("water_density_kgpm3", 1026.0)
         self.declare_parameter("gravity_mps2", 9.81)
         self.declare_parameter("atmospheric_pressure_pa", sensor_estimation.STANDARD_ATMOSPHERE_PA)
+        self.declare_parameter("sensor_latency_s", 0.0)
         self.law = DepthHeadingAutopilot()
         self.law.set_setpoint(self.get_parameter("depth_m").value,
                               math.radians(self.get_parameter("heading_deg").value))
@@ -69,6 +76,7 @@ class RemusAutopilotNode(Node):
                 water_density_kgpm3=self.get_parameter("water_density_kgpm3").value,
                 gravity_mps2=self.get_parameter("gravity_mps2").value,
                 atmospheric_pressure_pa=self.get_parameter("atmospheric_pressure_pa").value)
+            self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
             self.estimate_pub = self.create_publisher(Odometry, "estimate", 10)
             # The sensors first: a tick waiting beside a sample is taken after it.
             self.create_subscription(Imu, "sensors/imu/imu", self._on_imu, 10)
@@ -108,13 +116,16 @@ class RemusAutopilotNode(Node):
         q, w = msg.orientation, msg.angular_velocity
         a = self.to_ned((0.0, 0.0, 0.0), (q.x, q.y, q.z, q.w), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         omega = marine_frames.body_vector_frd((w.x, w.y, w.z), self.ned)
-        self.nav.imu(omega, a.phi_rad, a.theta_rad, a.horizontal.psi_rad)
+        self.gate.add(nanoseconds(msg.header.stamp), 0,
+                      lambda: self.nav.imu(omega, a.phi_rad, a.theta_rad, a.horizontal.psi_rad))
 
     def _on_pressure(self, msg):
-        self.nav.pressure(msg.fluid_pressure)
+        p = msg.fluid_pressure
+        self.gate.add(nanoseconds(msg.header.stamp), 1, lambda: self.nav.pressure(p))
 
     def _on_clock(self, msg):
         stamp = msg.clock
+        self.gate.release(nanoseconds(stamp))
         est = self.nav.estimate()
         if est is None:
             self._command(stamp, 0.0, 0.0)

@@ -67,7 +67,7 @@ def check_otter(loop):
     assert abs(u_truth.mean() - 1.5) < 0.1, figures
     # The filter follows the truth: a compass sign, a declination or a gyro sign wrong
     # gives degrees here.
-    assert rms(wrap_deg(believed - truth)) < 1.0, figures
+    assert rms(wrap_deg(believed - truth)) < 0.5, figures
     return figures
 
 
@@ -85,7 +85,7 @@ def check_remus(loop):
     assert rms(head) < 2.0, figures
     assert rms(depth - z_d) < 0.3, figures
     # The depth sensor's turn-on bias (1000 Pa, 0.1 m, data sheet) is what remains.
-    assert abs(np.mean(depth_est - depth)) < 0.3 and np.std(depth_est - depth) < 0.02, figures
+    assert abs(np.mean(depth_est - depth)) < 0.3 and np.std(depth_est - depth) < 0.01, figures
     return figures
 
 

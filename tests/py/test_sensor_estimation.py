@@ -1,0 +1,111 @@
+"""The examples' estimators (examples/sensor_estimation.py) against an independent rotation
+library (scipy.spatial.transform) and the closed-form behaviour of a complementary filter."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import loop_support  # noqa: F401  (puts examples/ on the path)
+import marine_frames
+import sensor_estimation as se
+
+RNG = np.random.default_rng(12)
+
+
+def body_to_ned(phi, theta, psi):
+    """R(Theta), zyx: scipy's intrinsic Z-Y-X."""
+    return Rotation.from_euler("ZYX", [psi, theta, phi])
+
+
+@pytest.mark.parametrize("declination_deg", [0.0, 3.9, -15.0])
+def test_tilt_compensated_heading_recovers_the_heading_of_any_attitude(declination_deg):
+    f_nt, inc, dec = 51600e-9, math.radians(74.6), math.radians(declination_deg)
+    m_ned = f_nt * np.array([math.cos(inc) * math.cos(dec), math.cos(inc) * math.sin(dec), math.sin(inc)])
+    for _ in range(200):
+        phi, theta = RNG.uniform(-0.6, 0.6, 2)
+        psi = RNG.uniform(-math.pi, math.pi)
+        m_body = body_to_ned(phi, theta, psi).inv().apply(m_ned)
+        got = se.tilt_compensated_heading(m_body, phi, theta, dec)
+        assert abs(se.wrap_pi(got - psi)) < 1e-12, (phi, theta, psi, got)
+
+
+def test_euler_yaw_rate_is_the_rate_of_the_attitude_yaw():
+    for _ in range(100):
+        phi, theta, psi = RNG.uniform(-0.5, 0.5), RNG.uniform(-0.5, 0.5), RNG.uniform(-3, 3)
+        omega = RNG.uniform(-0.4, 0.4, 3)
+        dt = 1e-6
+        r0 = body_to_ned(phi, theta, psi)
+        # Body rates: R_dot = R [omega]x, i.e. R(t + dt) = R exp([omega dt]x).
+        r1 = r0 * Rotation.from_rotvec(omega * dt)
+        psi1 = r1.as_euler("ZYX")[0]
+        numeric = se.wrap_pi(psi1 - psi) / dt
+        assert abs(se.euler_yaw_rate(phi, theta, omega[1], omega[2]) - numeric) < 1e-5
+
+
+def test_lever_arm_depth_and_velocity_are_the_rotated_arm_and_omega_cross_r():
+    for _ in range(50):
+        phi, theta, psi = RNG.uniform(-0.5, 0.5, 3)
+        r = RNG.uniform(-1, 1, 3)
+        assert abs(se.lever_arm_depth(r, phi, theta) - body_to_ned(phi, theta, psi).apply(r)[2]) < 1e-12
+        w = RNG.uniform(-1, 1, 3)
+        assert np.allclose(se.lever_arm_velocity(w, r), np.cross(w, r), atol=1e-15)
+
+
+def test_estimate_quaternions_read_back_as_the_angles_in_both_conventions():
+    for _ in range(50):
+        phi, theta, psi = RNG.uniform(-0.5, 0.5), RNG.uniform(-0.5, 0.5), RNG.uniform(-3, 3)
+        q = se.quaternion_ned_frd(phi, theta, psi)
+        assert np.allclose(Rotation.from_quat(q).as_matrix(), body_to_ned(phi, theta, psi).as_matrix(), atol=1e-12)
+        ned = marine_frames.state6_from_ned_frd((0, 0, 0), q, (0, 0, 0), (0, 0, 0))
+        enu = marine_frames.state6_from_enu_flu((0, 0, 0), se.quaternion_enu_flu(phi, theta, psi), (0, 0, 0), (0, 0, 0))
+        for s in (ned, enu):
+            assert abs(s.phi_rad - phi) < 1e-12 and abs(s.theta_rad - theta) < 1e-12
+            assert abs(se.wrap_pi(s.horizontal.psi_rad - psi)) < 1e-12
+
+
+def test_complementary_heading_tracks_a_turn_and_a_gyro_bias_costs_bias_times_tau():
+    # A constant turn, exact compass at 10 Hz, gyro at 10 Hz with a bias b: a first-order
+    # complementary filter settles at an error of b * tau (for h << tau), and with b = 0
+    # it follows the turn exactly.
+    tau, h, rate = 2.0, 0.1, math.radians(5.0)
+    for bias, want in [(0.0, 0.0), (math.radians(0.5), math.radians(0.5) * tau)]:
+        f = se.ComplementaryHeading(tau)
+        for k in range(600):
+            t = k * h
+            f.rate(t, rate + bias)
+            f.compass(t, se.wrap_pi(rate * t))
+        t_end = 599 * h
+        err = se.wrap_pi(f.at(t_end) - rate * t_end)
+        # Discrete filter: error b h e^(-h/tau) / (1 - e^(-h/tau)) = b tau (1 - h/(2 tau) + ...).
+        a = math.exp(-h / tau)
+        exact = bias * h * a / (1.0 - a)
+        assert abs(err - exact) < 1e-9, (bias, err, exact)
+        assert abs(err - want) <= bias * h + 1e-12, (bias, err, want)
+    # Extrapolation between samples with the last rate.
+    assert abs(f.at(t_end + 0.05) - f.at(t_end) - (rate + bias) * 0.05) < 1e-12
+
+
+def test_depth_from_pressure_removes_the_atmosphere_and_the_lever_arm():
+    est = se.DepthImu(depth_sensor_lever_arm_m=(-0.3, 0.0, 0.05), water_density_kgpm3=1026.0, gravity_mps2=9.81)
+    assert est.estimate() is None
+    phi, theta, z_co = 0.05, math.radians(-20.0), 15.0
+    z_sensor = z_co + body_to_ned(phi, theta, 0.3).apply([-0.3, 0.0, 0.05])[2]
+    est.imu((0.0, 0.01, 0.0), phi, theta, 0.3)
+    est.pressure(101_325.0 + 1026.0 * 9.81 * z_sensor)
+    got = est.estimate()
+    assert abs(got.down_m - z_co) < 1e-9 and got.q_radps == 0.01
+
+
+def test_tick_gate_releases_what_was_stamped_before_the_tick_less_latency_in_a_fixed_order():
+    seen = []
+    gate = se.TickGate(latency_s=0.1)
+    # Arrival order shuffled; one instant carries two sensors (rank 0 before rank 1).
+    for stamp_ms, rank in [(200, 1), (100, 0), (200, 0), (50, 1), (300, 0)]:
+        gate.add(stamp_ms * 1_000_000, rank, lambda s=stamp_ms, r=rank: seen.append((s, r)))
+    assert gate.release(300_000_000) == 2  # stamped before 0.3 s - 0.1 s: not 0.2 s itself
+    assert seen == [(50, 1), (100, 0)]
+    assert gate.release(300_000_001) == 2
+    assert seen[2:] == [(200, 0), (200, 1)]
+    assert gate.release(400_000_000) == 0 and gate.release(400_000_001) == 1 and seen[-1] == (300, 0)

@@ -7,13 +7,17 @@ at once, each on its own simulator and domain."""
 
 import dataclasses
 import math
+import sys
 import time
 
 import numpy as np
 from nav_msgs.msg import Odometry
 
-from conftest import distro, stamp_ns
-from test_rclpy_examples import DEEP, EXAMPLES, Loop, _completeness, _series, heading_ned_rad, wrap_deg
+from conftest import REPO, distro, next_domain, stamp_ns
+from test_rclpy_examples import DEEP, EXAMPLES, Loop, Observed, _completeness, heading_ned_rad, wrap_deg
+
+sys.path.insert(0, str(REPO / "tests" / "py"))
+from loop_support import scenario  # noqa: E402
 
 SENSOR_ARGS = {
     # The example scenario's declination (3.9 deg East, Trondheimsfjorden).
@@ -23,25 +27,55 @@ SENSOR_ARGS = {
 
 
 class SensorLoop(Loop):
-    """A `Loop` whose controller runs on the sensors, its estimate recorded as well."""
+    """A `Loop` whose controller runs on the sensors, its estimate recorded as well; with
+    `ned`, simulator and controller on `ned_frd` / `frames:=ned`."""
 
-    def __init__(self, sim, ros, example, name):
+    def __init__(self, sim, ros, example, name, ned=False):
         ex = EXAMPLES[name]
-        ex = dataclasses.replace(ex, ros_args=ex.ros_args + SENSOR_ARGS[name])
+        args = ex.ros_args + SENSOR_ARGS[name]
+        text = scenario(name)
+        if ned:
+            text = text.replace("\nros:\n", "\nros:\n  frames: ned_frd\n", 1)
+            args += ("-p", "frames:=ned")
+        self.ex, self.mode, self.ned = dataclasses.replace(ex, ros_args=args), "lockstep", ned
+        domain = next_domain()
+        self.sim = sim(text, domain=domain)
+        self.peer = ros(domain, name="observer")
+        self.seen = Observed()
         self.estimates = []
-        super().__init__(sim, ros, example, ex, "lockstep")
-        # The controller publishes an estimate only once it has heard the sensors (and the
-        # simulator waits for it), long after this reader is matched: none is missed.
-        self.peer.node.create_subscription(Odometry, f"{ex.namespace}/estimate", self.estimates.append, DEEP)
+        ns = ex.namespace
+        self.peer.node.create_subscription(Odometry, f"{ns}/odom", self.seen.odom.append, DEEP)
+        self.peer.node.create_subscription(ex.command_type, f"{ns}/{ex.command_topic}", self.seen.commands.append, DEEP)
+        self.peer.node.create_subscription(Odometry, f"{ns}/estimate", self.estimates.append, DEEP)
+        self.peer.spin_until(lambda: self.seen.odom, timeout=20.0, what=f"{ns}/odom")
+        self.controller = example(f"{ex.name}/node.py", *self.ex.ros_args, domain=domain)
+
+    def heading_deg(self, odometry):
+        """NED heading of an odometry message in this loop's convention."""
+        q = odometry.pose.pose.orientation
+        if self.ned:
+            return math.degrees(math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z)))
+        return math.degrees(heading_ned_rad(q))
+
+    def depth_m(self, odometry):
+        z = odometry.pose.pose.position.z
+        return z if self.ned else -z
 
 
 def _settled(loop):
-    """(t, truth odometry, estimate or None) per tick after settling, by stamp."""
-    t, odom, t0 = _series(loop)
+    """(t, truth odometry, estimate) per tick after settling, t from tick 0 (which lockstep
+    offers until the first answer, so the observer has it and the controller answers it
+    first), and the odometry from tick 0."""
+    by_stamp = {}
+    for o in loop.seen.odom:
+        by_stamp.setdefault(stamp_ns(o.header.stamp), o)
+    t0 = min(by_stamp)
+    odom = [by_stamp[k] for k in sorted(by_stamp)]
+    t = np.array([(k - t0) * 1e-9 for k in sorted(by_stamp)])
     _completeness(loop, t, 20.0)
+    assert min(loop.seen.command_stamps_ns()) <= t0 + 5_000_000_000, "the observer saw the commands of the start"
     est = {stamp_ns(e.header.stamp): e for e in loop.estimates}
-    keep = t >= loop.ex.settled_s
-    rows = [(ti, o, est.get(stamp_ns(o.header.stamp))) for ti, o, k in zip(t, odom, keep) if k]
+    rows = [(ti, o, est.get(stamp_ns(o.header.stamp))) for ti, o in zip(t, odom) if ti >= loop.ex.settled_s]
     missing = sum(e is None for *_, e in rows)
     assert missing == 0, f"{missing} ticks of {len(rows)} without an estimate"
     return rows, odom
@@ -54,11 +88,11 @@ def rms(x):
 def check_otter(loop):
     rows, odom = _settled(loop)
     psi_d = 60.0
-    truth = np.array([wrap_deg(math.degrees(heading_ned_rad(o.pose.pose.orientation)) - psi_d) for _, o, _ in rows])
-    believed = np.array([wrap_deg(math.degrees(heading_ned_rad(e.pose.pose.orientation)) - psi_d) for *_, e in rows])
+    truth = np.array([wrap_deg(loop.heading_deg(o) - psi_d) for _, o, _ in rows])
+    believed = np.array([wrap_deg(loop.heading_deg(e) - psi_d) for *_, e in rows])
     u_truth = np.array([o.twist.twist.linear.x for _, o, _ in rows])
     u_est = np.array([e.twist.twist.linear.x for *_, e in rows])
-    first = wrap_deg(math.degrees(heading_ned_rad(odom[0].pose.pose.orientation)) - psi_d)
+    first = wrap_deg(loop.heading_deg(odom[0]) - psi_d)
     assert abs(first) > 50.0, "it really had to turn"
     figures = (f"RMS heading error on truth {rms(truth):.3f} deg, on its estimate {rms(believed):.3f} deg, "
                f"estimation error {rms(wrap_deg(believed - truth)):.3f} deg RMS (mean {np.mean(believed - truth):+.3f}); "
@@ -74,11 +108,11 @@ def check_otter(loop):
 def check_remus(loop):
     rows, odom = _settled(loop)
     psi_d, z_d = 90.0, 15.0
-    head = np.array([wrap_deg(math.degrees(heading_ned_rad(o.pose.pose.orientation)) - psi_d) for _, o, _ in rows])
-    head_est = np.array([wrap_deg(math.degrees(heading_ned_rad(e.pose.pose.orientation)) - psi_d) for *_, e in rows])
-    depth = np.array([-o.pose.pose.position.z for _, o, _ in rows])
-    depth_est = np.array([-e.pose.pose.position.z for *_, e in rows])
-    assert abs(-odom[0].pose.pose.position.z - 10.0) < 0.1, "it really had to dive"
+    head = np.array([wrap_deg(loop.heading_deg(o) - psi_d) for _, o, _ in rows])
+    head_est = np.array([wrap_deg(loop.heading_deg(e) - psi_d) for *_, e in rows])
+    depth = np.array([loop.depth_m(o) for _, o, _ in rows])
+    depth_est = np.array([loop.depth_m(e) for *_, e in rows])
+    assert abs(loop.depth_m(odom[0]) - 10.0) < 0.1, "it really had to dive"
     figures = (f"RMS heading error on truth {rms(head):.4f} deg, on its estimate {rms(head_est):.4f} deg; "
                f"RMS depth error on truth {rms(depth - z_d):.4f} m, on its estimate {rms(depth_est - z_d):.4f} m, "
                f"estimation error mean {np.mean(depth_est - depth):+.4f} m, std {np.std(depth_est - depth):.4f} m")
@@ -93,7 +127,10 @@ CHECKS = {"otter_autopilot": check_otter, "remus_autopilot": check_remus}
 
 
 def test_examples_on_their_sensors_close_their_loops_in_lockstep(sim, ros, example):
-    loops = [SensorLoop(sim, ros, example, name) for name in CHECKS]
+    # The Otter twice: REP 103 (ENU/FLU) and ned_frd with `frames:=ned`. The same seed in
+    # lockstep: the two conventions must give the same run (to round-off).
+    runs = [("otter_autopilot", False), ("otter_autopilot", True), ("remus_autopilot", False)]
+    loops = [SensorLoop(sim, ros, example, name, ned) for name, ned in runs]
     t_wall = time.monotonic()
     deadline = t_wall + 600.0
     while not all(lp.finished() for lp in loops):
@@ -103,15 +140,17 @@ def test_examples_on_their_sensors_close_their_loops_in_lockstep(sim, ros, examp
     wall_s = time.monotonic() - t_wall
     for lp in loops:
         lp.close()
-    failures = []
+    failures, figures = [], {}
     for lp in loops:
+        frames = "ned_frd" if lp.ned else "enu_flu"
         try:
-            figures = CHECKS[lp.ex.name](lp)
+            figures[lp.ex.name, frames] = CHECKS[lp.ex.name](lp)
         except AssertionError as e:
-            failures.append(f"{lp.ex.name}: {e}")
+            failures.append(f"{lp.ex.name} ({frames}): {e}")
             continue
         summary = lp.sim.summary()
-        print(f"{distro()} lockstep on sensors {lp.ex.name}: {figures}; {summary.get('sim_time_s')} s simulated "
-              f"({wall_s:.1f} s wall, both at once)")
+        print(f"{distro()} lockstep on sensors {lp.ex.name} ({frames}): {figures[lp.ex.name, frames]}; "
+              f"{summary.get('sim_time_s')} s simulated ({wall_s:.1f} s wall, the three at once)")
         assert summary.get("lockstep_timeouts") == 0, summary
     assert not failures, failures
+    assert figures["otter_autopilot", "enu_flu"] == figures["otter_autopilot", "ned_frd"]

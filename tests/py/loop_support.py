@@ -252,48 +252,6 @@ def otter_autopilot_loop(sim, heading_deg=60.0, speed_mps=1.5, tuning=None, max_
     )
 
 
-def remus_autopilot_loop(sim, depth_m=15.0, heading_deg=90.0, tuning=None, **scenario_values) -> LoopResult:
-    """The REMUS 100 scenario in lockstep, driven by examples/remus_autopilot's control law
-    over cyclonedds: odometry in, `fins/cmd` (stamped array: rudder, stern planes) out.
-    `extra` rows: heading error (rad), depth error (m), depth (m), pitch (rad), pitch
-    setpoint (rad)."""
-    import math
-
-    import marine_frames
-    from conftest import Peer, next_domain
-    import ros_types as rt
-    from remus_autopilot.control_law import DepthHeadingAutopilot
-
-    peer = Peer(next_domain())
-    odom = peer.reader("/remus/odom", rt.Odometry)
-    cmd = peer.writer("/remus/fins/cmd", rt.Float64MultiArray)
-    law = DepthHeadingAutopilot(tuning=tuning)
-    law.set_setpoint(depth_m, math.radians(heading_deg))
-
-    def answer(t_s, samples):
-        o = samples["odom"]
-        p, q = o.pose.pose.position, o.pose.pose.orientation
-        v, w = o.twist.twist.linear, o.twist.twist.angular
-        x = marine_frames.state6_from_enu_flu((p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (v.x, v.y, v.z), (w.x, w.y, w.z))
-        out = law.update(t_s, x.down_m, x.theta_rad, x.q_radps, x.horizontal.psi_rad, x.horizontal.r_radps)
-        fins = [out.rudder_rad, out.stern_planes_rad]
-        return (
-            thruster_array(rt, fins, o.header.stamp),
-            fins,
-            [out.heading_error_rad, out.depth_error_m, x.down_m, x.theta_rad, out.pitch_setpoint_rad],
-        )
-
-    text = scenario("remus_autopilot", **scenario_values)
-    return run_closed_loop(
-        lambda: sim(text, domain=peer.domain, peer=peer),
-        "/remus",
-        {"odom": odom},
-        cmd,
-        answer,
-        lambda stamp: thruster_array(rt, [0.0, 0.0], stamp),
-    )
-
-
 def supply_dp_loop(sim, setpoint=(0.0, 0.0, 0.0), tuning=None, max_speed_up=None, timeline: str = "",
                    **scenario_values) -> LoopResult:
     """The supply vessel scenario in lockstep, driven by examples/supply_dp's control law over

@@ -1,7 +1,8 @@
 """The three example controllers (examples/*/node.py) run as the README runs them, with real
 rclpy, against the simulator on its example scenarios: in lockstep, and in real time (the same
-scenario with `simulation.mode: realtime`). The thresholds are those of the closed-loop
-requirements (README, "Tests"). An observer node of the test's own records odometry, the
+scenario with `simulation.mode: realtime`). The thresholds are those of the cyclonedds
+closed-loop tests (tests/py/test_closed_loop_*.py, the examples' control laws over another
+transport), in both modes; the REMUS loop is tested here only. An observer node of the test's own records odometry, the
 controller's commands and the wind load, and the figures are computed from those messages
 alone (heading and depth from the odometry quaternion and position, REP 103 -> NED here)."""
 
@@ -165,7 +166,8 @@ def check_otter(loop, rate_hz=20.0):
     assert abs(err[0]) > 50.0  # it really had to turn
     settled = t >= loop.ex.settled_s
     rms = math.sqrt(np.mean(err[settled] ** 2))
-    assert rms < 2.0, f"RMS heading error {rms:.3f} deg"
+    # tests/py/test_closed_loop_otter_vessels.py's bound for otter_consistent.
+    assert rms < 1.3, f"RMS heading error {rms:.3f} deg"
     assert abs(u[settled].mean() - 1.5) < 0.1, f"mean surge {u[settled].mean():.3f} m/s"
     return f"RMS heading error {rms:.3f} deg after {loop.ex.settled_s:.0f} s, mean surge {u[settled].mean():.3f} m/s"
 
@@ -199,12 +201,18 @@ def check_remus(loop, rate_hz=20.0):
     settled = t >= loop.ex.settled_s
     rms_head = math.sqrt(np.mean(err[settled] ** 2))
     rms_depth = math.sqrt(np.mean((depth[settled] - 15.0) ** 2))
-    assert rms_head < 2.0, f"RMS heading error {rms_head:.3f} deg"
-    assert rms_depth < 0.3, f"RMS depth error {rms_depth:.3f} m"
+    # Lockstep is deterministic (one seed, one trajectory): the bounds sit just above what is
+    # reached (< 1e-4 deg, 0.0176 m, 0.5 m), with room for a changed environment draw and for
+    # real time's command latency.
+    assert rms_head < 1e-3, f"RMS heading error {rms_head:.2e} deg"
+    assert rms_depth < 0.025, f"RMS depth error {rms_depth:.4f} m"
+    overshoot = depth.max() - 15.0
+    assert 0.0 < overshoot < 0.7, f"depth overshoot {overshoot:.3f} m"
     # The fins did the steering: both used, within their 15 deg limit.
     assert np.degrees(np.abs(fins[:, 0]).max()) > 5.0 and np.degrees(np.abs(fins[:, 1]).max()) > 2.0
     assert np.abs(fins).max() <= math.radians(15.0) + 1e-12
-    return f"RMS heading error {rms_head:.4f} deg, RMS depth error {rms_depth:.4f} m after {loop.ex.settled_s:.0f} s"
+    return (f"RMS heading error {rms_head:.2e} deg, RMS depth error {rms_depth:.4f} m after {loop.ex.settled_s:.0f} s, "
+            f"depth overshoot {overshoot:.3f} m")
 
 
 CHECKS = {"otter_autopilot": check_otter, "supply_dp": check_supply, "remus_autopilot": check_remus}

@@ -264,17 +264,6 @@ class SetBoolResponse(IdlStruct, typename=_srv("std_srvs", "SetBool", "Response"
     message: str = ""
 
 
-@dataclass
-class TriggerRequestPlain(IdlStruct, typename=_srv("std_srvs", "Trigger", "Request")):
-    structure_needs_at_least_one_field: t.uint8 = 0
-
-
-@dataclass
-class TriggerResponsePlain(IdlStruct, typename=_srv("std_srvs", "Trigger", "Response")):
-    success: bool = False
-    message: str = ""
-
-
 # --- rcl_interfaces (parameters) --------------------------------------------------------
 # ParameterType constants.
 PARAMETER_NOT_SET, PARAMETER_BOOL, PARAMETER_INTEGER, PARAMETER_DOUBLE, PARAMETER_STRING = 0, 1, 2, 3, 4

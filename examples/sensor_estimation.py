@@ -5,7 +5,8 @@ the rclpy nodes turn the sensor messages into these calls (`marine_frames` for t
 - `CompassGyroGnss` (the Otter): heading by a complementary filter of the tilt-compensated
   magnetometer heading (roll and pitch from the IMU's AHRS output) and the gyro's Euler yaw
   rate; surge speed from the GNSS velocity over ground projected on that heading, the
-  antenna's lever-arm velocity omega x r taken out with the gyro.
+  antenna's lever-arm velocity omega x r taken out with the gyro; north and east of CO from
+  the fix (`SmallDistanceMap`) less the antenna's lever arm R(Theta) r.
 - `DepthImu` (the REMUS 100): depth of CO from the absolute pressure (p - p_atm) / (rho g)
   less the lever arm's depth R(Theta) r, attitude from the AHRS, rates from the gyro.
 
@@ -26,6 +27,8 @@ import math
 from dataclasses import dataclass
 
 STANDARD_ATMOSPHERE_PA = 101_325.0
+WGS84_A_M = 6_378_137.0
+WGS84_F = 1.0 / 298.257223563
 
 
 def wrap_pi(angle_rad: float) -> float:
@@ -55,6 +58,38 @@ def lever_arm_velocity(omega_frd, r_frd):
     p, q, r = omega_frd
     x, y, z = r_frd
     return (q * z - r * y, r * x - p * z, p * y - q * x)
+
+
+def body_to_ned(r_frd, phi_rad: float, theta_rad: float, psi_rad: float):
+    """R(Theta) r, zyx Euler angles (Fossen 2021, eq. 2.18)."""
+    x, y, z = r_frd
+    cf, sf = math.cos(phi_rad), math.sin(phi_rad)
+    ct, st = math.cos(theta_rad), math.sin(theta_rad)
+    cp, sp = math.cos(psi_rad), math.sin(psi_rad)
+    return (cp * ct * x + (-sp * cf + cp * st * sf) * y + (sp * sf + cp * cf * st) * z,
+            sp * ct * x + (cp * cf + sf * st * sp) * y + (-cp * sf + st * sp * cf) * z,
+            -st * x + ct * sf * y + ct * cf * z)
+
+
+class SmallDistanceMap:
+    """North and east (m) of a WGS-84 point from an origin by the radii of curvature at the
+    origin (the inverse of MSS `flat2llh`). The simulator's plane is the azimuthal
+    equidistant map; this one departs from it by about d^2 tan(lat0) / (2 R) (the parallels
+    curve away from the geodesics): 6 mm at 200 m, 0.6 m at 2 km at 63 deg N. Inside the
+    metre-level error of a standalone fix for a craft within a kilometre or so of the origin."""
+
+    def __init__(self, lat0_deg: float, lon0_deg: float, h0_m: float = 0.0):
+        self.lat0_rad, self.lon0_rad = math.radians(lat0_deg), math.radians(lon0_deg)
+        e2 = WGS84_F * (2.0 - WGS84_F)
+        w2 = 1.0 - e2 * math.sin(self.lat0_rad) ** 2
+        r_n = WGS84_A_M / math.sqrt(w2)  # prime vertical
+        r_m = r_n * (1.0 - e2) / w2  # meridian
+        self.north_m_per_rad = r_m + h0_m
+        self.east_m_per_rad = (r_n + h0_m) * math.cos(self.lat0_rad)
+
+    def north_east(self, lat_deg: float, lon_deg: float) -> tuple[float, float]:
+        d_lon = wrap_pi(math.radians(lon_deg) - self.lon0_rad)
+        return ((math.radians(lat_deg) - self.lat0_rad) * self.north_m_per_rad, d_lon * self.east_m_per_rad)
 
 
 def lever_arm_depth(r_frd, phi_rad: float, theta_rad: float) -> float:
@@ -109,14 +144,20 @@ class SurfaceEstimate:
     u_mps: float
     phi_rad: float
     theta_rad: float
+    north_m: float | None = None  # of CO; None before the first fix
+    east_m: float | None = None
 
 
 class CompassGyroGnss:
     """The Otter's estimator: compass + gyro heading, GNSS speed (see the module text)."""
 
     def __init__(self, declination_rad: float = 0.0, time_constant_s: float = 2.0,
-                 gnss_lever_arm_m=(0.0, 0.0, 0.0)):
+                 gnss_lever_arm_m=(0.0, 0.0, 0.0), origin: SmallDistanceMap | None = None):
+        """`origin`: the map of the local north and east; None: the first fix is the origin."""
         self.declination_rad = declination_rad
+        self.map = origin
+        self._antenna_ne: tuple[float, float] | None = None
+        self._t_fix_s = 0.0
         self.heading = ComplementaryHeading(time_constant_s)
         self.gnss_lever_arm_m = tuple(gnss_lever_arm_m)
         self._phi = self._theta = 0.0
@@ -134,9 +175,17 @@ class CompassGyroGnss:
     def magnetometer(self, t_s: float, m_frd) -> None:
         self.heading.compass(t_s, tilt_compensated_heading(m_frd, self._phi, self._theta, self.declination_rad))
 
-    def gnss_fix(self, has_fix: bool) -> None:
-        """NavSatFix status: without a fix the last velocity is held (and ages)."""
+    def gnss_fix(self, t_s: float, has_fix: bool, latitude_deg: float = math.nan,
+                 longitude_deg: float = math.nan) -> None:
+        """A NavSatFix: without a fix the last position (moved on with the last velocity) and
+        the last velocity are held."""
         self._gnss_has_fix = has_fix
+        if not has_fix:
+            return
+        if self.map is None:
+            self.map = SmallDistanceMap(latitude_deg, longitude_deg)
+        self._antenna_ne = self.map.north_east(latitude_deg, longitude_deg)
+        self._t_fix_s = t_s
 
     def gnss_velocity(self, v_north_mps: float, v_east_mps: float) -> None:
         self._v_ne = (v_north_mps, v_east_mps)
@@ -152,7 +201,14 @@ class CompassGyroGnss:
         # Velocity of the antenna along the bow (level), less omega x r of the antenna.
         u_antenna = v_n * math.cos(psi) + v_e * math.sin(psi)
         u = u_antenna - lever_arm_velocity(self._omega, self.gnss_lever_arm_m)[0]
-        return SurfaceEstimate(psi_rad=psi, r_radps=self._omega[2], u_mps=u, phi_rad=self._phi, theta_rad=self._theta)
+        north = east = None
+        if self._antenna_ne is not None:
+            arm = body_to_ned(self.gnss_lever_arm_m, self._phi, self._theta, psi)
+            dt = max(t_s - self._t_fix_s, 0.0)
+            north = self._antenna_ne[0] + v_n * dt - arm[0]
+            east = self._antenna_ne[1] + v_e * dt - arm[1]
+        return SurfaceEstimate(psi_rad=psi, r_radps=self._omega[2], u_mps=u, phi_rad=self._phi, theta_rad=self._theta,
+                               north_m=north, east_m=east)
 
 
 @dataclass(frozen=True)

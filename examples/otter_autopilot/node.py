@@ -13,17 +13,20 @@ State, by `use_sensors`:
 - false (default): the ground truth, `odom` (nav_msgs/Odometry); each sample is a tick.
 - true: what the craft's own sensors give (sensor_estimation.CompassGyroGnss): heading from
   `sensors/compass/magnetic_field` and the gyro of `sensors/imu/imu` (roll and pitch from its
-  AHRS output) through a complementary filter, surge speed from `sensors/gnss/vel` (with
-  `sensors/gnss/fix` for the fix status). Each `/clock` message is a tick: the command uses
+  AHRS output) through a complementary filter, surge speed from `sensors/gnss/vel`, position
+  from `sensors/gnss/fix`. Each `/clock` message is a tick: the command uses
   the samples stamped before tick - sensor_latency_s (delivered with earlier ticks: a tick's
   own samples come after its /clock), so a lockstep run is deterministic; the estimate is
-  published on `estimate` (nav_msgs/Odometry: orientation and twist, no position). Until the
-  first compass and GNSS velocity samples the propellers stop.
+  published on `estimate` (nav_msgs/Odometry: north and east of CO from the fix, less the
+  antenna's lever arm, moved on with the GNSS velocity; orientation; surge speed and yaw rate).
+  Until the first compass and GNSS velocity samples the propellers stop.
 Parameters: heading_deg (NED, clockwise from North), speed_mps, frames (`enu` or `ned`, as
 the simulator publishes), use_sensors, declination_deg (local magnetic declination, East
 positive), heading_time_constant_s (compass weight of the filter), gnss_antenna_m (antenna
 lever arm from CO, FRD, m: the Otter's mast), sensor_latency_s (the largest `latency_s` of
-those sensors in the scenario; the catalogue's: 0).
+those sensors in the scenario; the catalogue's: 0), origin_lat_deg and origin_lon_deg (the
+WGS-84 point of the estimate's north = east = 0, the scenario's `origin`; default: the first
+fix).
 """
 
 import math
@@ -65,6 +68,8 @@ class OtterAutopilotNode(Node):
         self.declare_parameter("heading_time_constant_s", 2.0)
         self.declare_parameter("gnss_antenna_m", [-0.3, 0.0, -0.8])
         self.declare_parameter("sensor_latency_s", 0.0)
+        self.declare_parameter("origin_lat_deg", math.nan)
+        self.declare_parameter("origin_lon_deg", math.nan)
         self.law = HeadingSpeedAutopilot()
         self._apply_setpoint()
         self.add_on_set_parameters_callback(self._on_params)
@@ -72,10 +77,12 @@ class OtterAutopilotNode(Node):
         self.ned = self.get_parameter("frames").value == "ned"
         self.to_ned = marine_frames.state_from_ned_frd if self.ned else marine_frames.state_from_enu_flu
         if self.get_parameter("use_sensors").value:
+            lat0, lon0 = self.get_parameter("origin_lat_deg").value, self.get_parameter("origin_lon_deg").value
             self.nav = sensor_estimation.CompassGyroGnss(
                 declination_rad=math.radians(self.get_parameter("declination_deg").value),
                 time_constant_s=self.get_parameter("heading_time_constant_s").value,
-                gnss_lever_arm_m=list(self.get_parameter("gnss_antenna_m").value))
+                gnss_lever_arm_m=list(self.get_parameter("gnss_antenna_m").value),
+                origin=None if math.isnan(lat0) or math.isnan(lon0) else sensor_estimation.SmallDistanceMap(lat0, lon0))
             self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
             self.estimate_pub = self.create_publisher(Odometry, "estimate", 10)
             self.world_frame = ""
@@ -133,8 +140,8 @@ class OtterAutopilotNode(Node):
         self.gate.add(nanoseconds(t), 1, lambda: self.nav.magnetometer(seconds(t), m_frd))
 
     def _on_fix(self, msg):
-        has_fix = msg.status.status >= NavSatStatus.STATUS_FIX
-        self.gate.add(nanoseconds(msg.header.stamp), 2, lambda: self.nav.gnss_fix(has_fix))
+        t, has_fix, lat, lon = msg.header.stamp, msg.status.status >= NavSatStatus.STATUS_FIX, msg.latitude, msg.longitude
+        self.gate.add(nanoseconds(t), 2, lambda: self.nav.gnss_fix(seconds(t), has_fix, lat, lon))
 
     def _on_gnss_vel(self, msg):
         v = msg.twist.twist.linear
@@ -167,7 +174,13 @@ class OtterAutopilotNode(Node):
             q = sensor_estimation.quaternion_enu_flu(est.phi_rad, est.theta_rad, est.psi_rad)
             o.twist.twist.linear.x, o.twist.twist.angular.z = est.u_mps, -est.r_radps
         o.pose.pose.orientation.x, o.pose.pose.orientation.y, o.pose.pose.orientation.z, o.pose.pose.orientation.w = q
-        o.pose.covariance[0] = o.pose.covariance[7] = o.pose.covariance[14] = -1.0  # no position estimate
+        if est.north_m is None:
+            o.pose.covariance[0] = o.pose.covariance[7] = -1.0  # no fix yet
+        elif self.ned:
+            o.pose.pose.position.x, o.pose.pose.position.y = est.north_m, est.east_m
+        else:
+            o.pose.pose.position.x, o.pose.pose.position.y = est.east_m, est.north_m
+        o.pose.covariance[14] = -1.0  # no height estimate
         self.estimate_pub.publish(o)
 
 

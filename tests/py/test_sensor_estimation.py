@@ -1,10 +1,12 @@
 """The examples' estimators (examples/sensor_estimation.py) against an independent rotation
-library (scipy.spatial.transform) and the closed-form behaviour of a complementary filter."""
+library (scipy.spatial.transform), geodesy (geographiclib) and the closed-form behaviour of a
+complementary filter."""
 
 import math
 
 import numpy as np
 import pytest
+from geographiclib.geodesic import Geodesic
 from scipy.spatial.transform import Rotation
 
 import loop_support  # noqa: F401  (puts examples/ on the path)
@@ -109,3 +111,45 @@ def test_tick_gate_releases_what_was_stamped_before_the_tick_less_latency_in_a_f
     assert gate.release(300_000_001) == 2
     assert seen[2:] == [(200, 0), (200, 1)]
     assert gate.release(400_000_000) == 0 and gate.release(400_000_001) == 1 and seen[-1] == (300, 0)
+
+
+@pytest.mark.parametrize("lat0, lon0", [(63.44, 10.40), (-33.86, 151.21), (0.5, 179.99), (85.0, 0.0)])
+def test_small_distance_map_departs_from_the_geodesic_as_the_parallels_curve(lat0, lon0):
+    # The simulator's plane is the azimuthal equidistant map (geodesics from the origin); the
+    # radii-of-curvature map departs from it by about d^2 tan(lat0) / (2 R) (the parallel
+    # curves away from the geodesic that starts along it), plus ellipsoidal terms of 1 mm/km^2.
+    m = se.SmallDistanceMap(lat0, lon0)
+    for azimuth_deg in range(0, 360, 15):
+        for s_m in (100.0, 500.0, 2000.0):
+            g = Geodesic.WGS84.Direct(lat0, lon0, azimuth_deg, s_m)
+            n, e = m.north_east(g["lat2"], g["lon2"])
+            want = (s_m * math.cos(math.radians(azimuth_deg)), s_m * math.sin(math.radians(azimuth_deg)))
+            bound = 1.25 * (s_m**2 * abs(math.tan(math.radians(lat0))) / (2 * 6.371e6) + 1e-3 * (s_m / 1000.0) ** 2)
+            assert math.hypot(n - want[0], e - want[1]) < bound, (azimuth_deg, s_m, n, e)
+
+
+def test_body_to_ned_is_the_attitude_rotation():
+    for _ in range(50):
+        phi, theta, psi = RNG.uniform(-1, 1, 3)
+        r = RNG.uniform(-1, 1, 3)
+        assert np.allclose(se.body_to_ned(r, phi, theta, psi), body_to_ned(phi, theta, psi).apply(r), atol=1e-14)
+
+
+def test_gnss_position_of_co_is_the_antenna_fix_less_its_lever_arm():
+    lat0, lon0, arm = 63.44, 10.40, (-0.3, 0.1, -0.8)
+    est = se.CompassGyroGnss(gnss_lever_arm_m=arm, origin=se.SmallDistanceMap(lat0, lon0))
+    phi, theta, psi, north, east = 0.1, -0.05, math.radians(60.0), 30.0, -40.0  # the map: 0.4 mm off at 50 m
+    antenna = np.array([north, east, 0.0]) + body_to_ned(phi, theta, psi).apply(arm)
+    g = Geodesic.WGS84.Direct(lat0, lon0, math.degrees(math.atan2(antenna[1], antenna[0])), math.hypot(*antenna[:2]))
+    f_nt, inc = 50000e-9, math.radians(60.0)
+    m_body = body_to_ned(phi, theta, psi).inv().apply(f_nt * np.array([math.cos(inc), 0.0, math.sin(inc)]))
+    est.imu(10.0, (0.0, 0.0, 0.0), phi, theta)
+    est.magnetometer(10.0, m_body)
+    est.gnss_velocity(1.0, 0.5)
+    est.gnss_fix(10.0, True, g["lat2"], g["lon2"])
+    got = est.estimate(10.0)
+    assert abs(got.psi_rad - psi) < 1e-12
+    assert math.hypot(got.north_m - north, got.east_m - east) < 0.002, (got.north_m, got.east_m)
+    # Between fixes the position moves on with the GNSS velocity.
+    later = est.estimate(10.2)
+    assert abs(later.north_m - got.north_m - 0.2) < 1e-12 and abs(later.east_m - got.east_m - 0.1) < 1e-12

@@ -2,11 +2,12 @@
 ground truth, in lockstep on their example scenarios, as the README runs them. The
 thresholds hold against the ground truth (`odom`, recorded by an observer of the test's own);
 beside it the test prints the error the controller believed it had (from the node's own
-`estimate`) and the estimation error (estimate against truth at the same stamp). Both runs
-at once, each on its own simulator and domain."""
+`estimate`) and the estimation error (estimate against truth at the same stamp). Three runs
+at once, each on its own simulator and domain: the Otter on ENU/FLU and on NED/FRD, the REMUS."""
 
 import dataclasses
 import math
+import re
 import sys
 import time
 
@@ -14,14 +15,15 @@ import numpy as np
 from nav_msgs.msg import Odometry
 
 from conftest import REPO, distro, next_domain, stamp_ns
-from test_rclpy_examples import DEEP, EXAMPLES, Loop, Observed, _completeness, heading_ned_rad, wrap_deg
+from test_rclpy_examples import DEEP, EXAMPLES, Loop, Observed, heading_ned_rad, wrap_deg
 
 sys.path.insert(0, str(REPO / "tests" / "py"))
 from loop_support import scenario  # noqa: E402
 
 SENSOR_ARGS = {
-    # The example scenario's declination (3.9 deg East, Trondheimsfjorden).
-    "otter_autopilot": ("-p", "use_sensors:=true", "-p", "declination_deg:=3.9"),
+    # The example scenario's origin and declination (Trondheimsfjorden, 3.9 deg East).
+    "otter_autopilot": ("-p", "use_sensors:=true", "-p", "declination_deg:=3.9",
+                        "-p", "origin_lat_deg:=63.44", "-p", "origin_lon_deg:=10.40"),
     "remus_autopilot": ("-p", "use_sensors:=true"),
 }
 
@@ -45,10 +47,23 @@ class SensorLoop(Loop):
         self.estimates = []
         ns = ex.namespace
         self.peer.node.create_subscription(Odometry, f"{ns}/odom", self.seen.odom.append, DEEP)
-        self.peer.node.create_subscription(ex.command_type, f"{ns}/{ex.command_topic}", self.seen.commands.append, DEEP)
         self.peer.node.create_subscription(Odometry, f"{ns}/estimate", self.estimates.append, DEEP)
         self.peer.spin_until(lambda: self.seen.odom, timeout=20.0, what=f"{ns}/odom")
         self.controller = example(f"{ex.name}/node.py", *self.ex.ros_args, domain=domain)
+
+    def close(self):
+        # One Python observer for three fast lockstep runs falls seconds behind on a loaded
+        # machine; what it has not taken waits in its DDS reader (depth 5000): take it all.
+        deadline = time.monotonic() + 60.0
+        seen = -1
+        quiet_since = time.monotonic()
+        while time.monotonic() - quiet_since < 1.0:
+            assert time.monotonic() < deadline, f"{self.ex.name}: the observer still taking after 60 s"
+            self.peer.executor.spin_once(timeout_sec=0.05)
+            n = len(self.seen.odom) + len(self.estimates)
+            if n != seen:
+                seen, quiet_since = n, time.monotonic()
+        super().close()
 
     def heading_deg(self, odometry):
         """NED heading of an odometry message in this loop's convention."""
@@ -72,8 +87,9 @@ def _settled(loop):
     t0 = min(by_stamp)
     odom = [by_stamp[k] for k in sorted(by_stamp)]
     t = np.array([(k - t0) * 1e-9 for k in sorted(by_stamp)])
-    _completeness(loop, t, 20.0)
-    assert min(loop.seen.command_stamps_ns()) <= t0 + 5_000_000_000, "the observer saw the commands of the start"
+    # Every tick of the whole run observed (that each was answered: no lockstep timeout).
+    duration_s = float(re.search(r"duration_s: *([0-9.]+)", scenario(loop.ex.name)).group(1))
+    assert abs(t[-1] - duration_s) < 1e-9 and len(t) == round(duration_s * 20.0) + 1, (t[-1], len(t))
     est = {stamp_ns(e.header.stamp): e for e in loop.estimates}
     rows = [(ti, o, est.get(stamp_ns(o.header.stamp))) for ti, o in zip(t, odom) if ti >= loop.ex.settled_s]
     missing = sum(e is None for *_, e in rows)
@@ -92,16 +108,23 @@ def check_otter(loop):
     believed = np.array([wrap_deg(loop.heading_deg(e) - psi_d) for *_, e in rows])
     u_truth = np.array([o.twist.twist.linear.x for _, o, _ in rows])
     u_est = np.array([e.twist.twist.linear.x for *_, e in rows])
+    # Horizontal position of CO (either convention: the distance is the same).
+    pos_err = np.array([math.hypot(e.pose.pose.position.x - o.pose.pose.position.x,
+                                   e.pose.pose.position.y - o.pose.pose.position.y) for _, o, e in rows])
+    travelled = math.hypot(odom[-1].pose.pose.position.x, odom[-1].pose.pose.position.y)
     first = wrap_deg(loop.heading_deg(odom[0]) - psi_d)
     assert abs(first) > 50.0, "it really had to turn"
     figures = (f"RMS heading error on truth {rms(truth):.3f} deg, on its estimate {rms(believed):.3f} deg, "
                f"estimation error {rms(wrap_deg(believed - truth)):.3f} deg RMS (mean {np.mean(believed - truth):+.3f}); "
-               f"mean surge {u_truth.mean():.3f} m/s (estimate {u_est.mean():.3f}, error {rms(u_est - u_truth):.3f} RMS)")
+               f"mean surge {u_truth.mean():.3f} m/s (estimate {u_est.mean():.3f}, error {rms(u_est - u_truth):.3f} RMS); "
+               f"position error {rms(pos_err):.2f} m RMS, {pos_err.max():.2f} m max over {travelled:.0f} m")
     assert rms(truth) < 2.0, figures
     assert abs(u_truth.mean() - 1.5) < 0.1, figures
     # The filter follows the truth: a compass sign, a declination or a gyro sign wrong
     # gives degrees here.
     assert rms(wrap_deg(believed - truth)) < 0.5, figures
+    # The receiver's error (1.27 m per axis: 0.4 m white, 1.2 m Gauss-Markov) is what remains.
+    assert travelled > 150.0 and rms(pos_err) < 5.0, figures
     return figures
 
 

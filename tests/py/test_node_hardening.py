@@ -6,8 +6,10 @@ by ~/reset; a flood of mixed commands and malformed payloads on every subscribed
 leaves the loop ticking, every bad message counted by kind."""
 
 import math
+import statistics
 import time
 
+from cyclonedds._clayer import ddspy_write
 from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct
@@ -191,7 +193,73 @@ class BadArray(IdlStruct, typename="std_msgs::msg::dds_::Float64MultiArray_"):
     n_dims: t.uint32 = 1_000_000
 
 
-def test_a_flood_of_mixed_commands_and_malformed_payloads_is_counted_by_kind(sim):
+def _malformed_writers(node, topics):
+    """KEEP_ALL writers of the malformed types on `topics` [(name under NS, class)], from a
+    second participant (one participant cannot hold two types under one name)."""
+    dp = DomainParticipant(node.domain)
+    writers = [DataWriter(dp, Topic(dp, f"rt{NS}/{name}", cls), qos=KEEP_ALL) for name, cls in topics]
+    for w in writers:
+        Peer.wait_matched(w)
+    return writers
+
+
+def _command_topics(node, expected, timeout=5.0):
+    """The topics (under NS) the node subscribes to, as discovery shows them, once every
+    one of `expected` has been seen (or at the timeout)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        node.peer.refresh_discovery()
+        found = {s.topic_name[len(f"rt{NS}/"):] for s in node.peer.subscriptions.values()
+                 if s.participant_key != node.peer.dp.guid and s.topic_name.startswith(f"rt{NS}/")}
+        if found >= expected or time.monotonic() > deadline:
+            return found
+        time.sleep(0.05)
+
+
+def _serialized(writer, samples):
+    """Each sample's CDR as `writer.write` would send it, computed once: the flood then
+    goes out through Cyclone's C write call (ddspy_write, what DataWriter.write calls after
+    serialising) at ~180,000 samples/s instead of Python's ~30,000/s."""
+    out = []
+    for m in samples:
+        b = m.serialize(use_version_2=writer._use_version_2)
+        out.append(b.ljust((len(b) + 3) & ~3, b"\0"))
+    return out
+
+
+def _windows(diag, seconds, during=lambda elapsed: None):
+    """The /diagnostics reports whose 1 s windows lie wholly within the next `seconds`
+    (the first report after the start covers a window that began before it, and is left
+    out), with their wall arrival times; `during(elapsed)` is called every few ms."""
+    while diag.take(N=1000):
+        pass
+    t0 = time.monotonic()
+    first_seen = False
+    got = []
+    while (elapsed := time.monotonic() - t0) < seconds:
+        during(elapsed)
+        for d in diag.take(N=100):
+            if first_seen:
+                got.append((time.monotonic(), _values(d.status[0])))
+            first_seen = True
+    return got
+
+
+def _median_p99(windows):
+    return statistics.median(float(v["tick_jitter_p99_us"]) for _, v in windows)
+
+
+def _counted(v):
+    return int(v["commands_received"]) + int(v["commands_dropped"])
+
+
+FLOOD_RATE = 50_000  # commands/s
+PHASE_S = 4.0
+
+
+def test_a_flood_of_mixed_commands_and_malformed_payloads_leaves_the_loop_on_time(sim):
+    # At the node's default (normal) priority, beside the flood writer on the same 2 cores:
+    # the receiving path's CPU shows in the loop's wake-up latency.
     text = scenario_yaml(mode="realtime", rate_hz=100, namespace=NS, vessel="remus100",
                          ros_extra="command_timeout_s: 30.0")
     node = sim(text)
@@ -201,44 +269,59 @@ def test_a_flood_of_mixed_commands_and_malformed_payloads_is_counted_by_kind(sim
     cmd = p.writer(f"{NS}/cmd_wrench", rt.Wrench, qos=KEEP_ALL)
     for x in (diag, clock, cmd):
         Peer.wait_matched(x)
-    base = _values(_report(diag))
-    assert int(base["commands_dropped"]) == 0
 
-    # 50,000 mixed commands in about a second: good, NaN, +-Inf and finite but absurd.
+    # Malformed samples on every topic the node subscribes to (REMUS 100: one thruster,
+    # two fins); all but cmd_wrench's go out during the flood (cmd_wrench's after it: its
+    # keep-last-10 reader would lose some among the flood's).
     v = vessel_files.load("remus100")
-    limit = v["rigid_body"]["mass_kg"] * v.get("gravity_mps2", 9.81)
-    kinds = [rt.Wrench(force=rt.Vector3(5.0, 0, 0)),
-             rt.Wrench(force=rt.Vector3(math.nan, 0, 0)),
-             rt.Wrench(torque=rt.Vector3(0, math.inf, 0)),
-             rt.Wrench(force=rt.Vector3(0, -math.inf, 0)),
-             rt.Wrench(force=rt.Vector3(2 * limit, 0, 0))]
-    n = 50_000
-    wall0 = time.monotonic()
-    sim0 = stamp_ns(Peer.latest(clock).clock)
-    for i in range(n):
-        cmd.write(kinds[i % 5])
-    flood_s = time.monotonic() - wall0
+    during = [("cmd_wrench_stamped", BadWrenchStamped), ("thrusters/cmd", BadArray),
+              ("fins/cmd", BadArray), ("thrusters/propeller/cmd", BadFloat64)]
+    during += [(f"fins/{f['name']}/cmd", BadFloat64) for f in v["fins"]]
+    after = [("cmd_wrench", BadWrench)]
+    names = {name for name, _ in during + after}
+    assert _command_topics(node, names) == names
+    bad_during = _malformed_writers(node, during)
+    bad_after = _malformed_writers(node, after)
 
-    # Malformed samples on every subscribed topic of the REMUS 100 (one thruster, two fins),
-    # from a second participant (one participant cannot hold two types under one name).
-    bad_dp = DomainParticipant(node.domain)
-    topics = [("cmd_wrench", BadWrench), ("cmd_wrench_stamped", BadWrenchStamped),
-              ("thrusters/cmd", BadArray), ("fins/cmd", BadArray),
-              ("thrusters/propeller/cmd", BadFloat64)]
-    topics += [(f"fins/{f['name']}/cmd", BadFloat64) for f in v["fins"]]
-    writers = [DataWriter(bad_dp, Topic(bad_dp, f"rt{NS}/{name}", cls), qos=KEEP_ALL) for name, cls in topics]
-    for w in writers:
-        Peer.wait_matched(w)
-    per_topic = 20
-    for w, (_, cls) in zip(writers, topics):
-        for _ in range(per_topic):
+    base = _windows(diag, PHASE_S)
+    assert len(base) >= 3 and int(base[-1][1]["commands_dropped"]) == 0, base
+
+    # 50,000 commands/s, mixed: good, NaN, +-Inf and finite but beyond tau_max (m g).
+    limit = v["rigid_body"]["mass_kg"] * v.get("gravity_mps2", 9.81)
+    kinds = _serialized(cmd, [rt.Wrench(force=rt.Vector3(5.0, 0, 0)),
+                              rt.Wrench(force=rt.Vector3(math.nan, 0, 0)),
+                              rt.Wrench(torque=rt.Vector3(0, math.inf, 0)),
+                              rt.Wrench(force=rt.Vector3(0, -math.inf, 0)),
+                              rt.Wrench(force=rt.Vector3(2 * limit, 0, 0))])
+    sent = [0, 0]  # commands, malformed rounds
+
+    def flood(elapsed):
+        # Paced in batches of 100 (2 ms at the rate), a malformed round every 0.1 s.
+        while sent[0] < int(elapsed * FLOOD_RATE) + 100:
+            ddspy_write(cmd._ref, kinds[sent[0] % 5])
+            sent[0] += 1
+        if elapsed >= 0.1 * sent[1]:
+            for w, (_, cls) in zip(bad_during, during):
+                w.write(cls())
+            sent[1] += 1
+        time.sleep(max(0.0, sent[0] / FLOOD_RATE - (time.monotonic() - t0)))
+
+    sim0 = stamp_ns(Peer.latest(clock).clock)
+    t0 = time.monotonic()
+    flooded = _windows(diag, PHASE_S, flood)
+    flood_s = time.monotonic() - t0
+    sim1 = stamp_ns(Peer.latest(clock).clock)
+    per_topic_after = 20
+    for w, (_, cls) in zip(bad_after, after):
+        for _ in range(per_topic_after):
             w.write(cls())
             time.sleep(0.002)
 
-    # Every malformed sample is counted (they come slower than the reader's history fills);
-    # of the flood, what the reader's history (keep-last 10, rclcpp's default) held long
-    # enough to be taken is counted, each by its kind, never more than was sent of it.
-    undecodable = per_topic * len(topics)
+    # Every malformed sample is counted, by kind; of the flood, what the node's reader
+    # (keep-last 10, rclcpp's default) held long enough to be taken, each by its kind,
+    # never more than was sent of it, in the proportions sent (3 : 1 : 1).
+    n = sent[0]
+    undecodable = sent[1] * len(during) + per_topic_after * len(after)
     s = _report(diag, lambda s: int(_values(s)["commands_dropped_undecodable"]) == undecodable,
                 timeout=15)
     vals = _values(s)
@@ -248,15 +331,75 @@ def test_a_flood_of_mixed_commands_and_malformed_payloads_is_counted_by_kind(sim
     assert int(vals["commands_dropped"]) == non_finite + undecodable
     assert 0 < non_finite <= 3 * n // 5 and 0 < saturated <= n // 5 and 0 < good <= n // 5, vals
     counted = non_finite + saturated + good
-    assert counted >= n // 2, f"{counted} of {n} counted"
-    # The kinds keep the proportions they were sent in (3 : 1 : 1), whatever was lost.
     assert abs(non_finite / counted - 0.6) < 0.05 and abs(saturated / counted - 0.2) < 0.05, vals
     assert s.level < 2 and int(vals["faults"]) == 0
-    # The loop ticked on through the flood: its ticks are the clock's, and simulated time
-    # kept up with the wall (realtime) within a tenth.
-    wall = time.monotonic() - wall0
-    sim1 = stamp_ns(Peer.latest(clock).clock)
-    assert (sim1 - sim0) * 1e-9 > 0.9 * (wall - 0.1), (sim1 - sim0, wall, flood_s)
+
+    # The rate asked for went out; the node took at least half of it (by its counters over
+    # the windows within the flood).
+    assert n / flood_s > 0.95 * FLOOD_RATE, (n, flood_s)
+    assert len(flooded) >= 3, flooded
+    (ta, va), (tb, vb) = flooded[0], flooded[-1]
+    received_rate = (_counted(vb) - _counted(va)) / (tb - ta)
+    assert received_rate > 0.5 * FLOOD_RATE, received_rate
+    # The loop stayed on time: p99 jitter as without the flood (the median of the 1 s
+    # windows' p99, against the windows just before; a margin for the shared machine),
+    # and simulated time kept up with the wall.
+    p99_base, p99_flood = _median_p99(base), _median_p99(flooded)
+    assert p99_flood <= 2.0 * p99_base + 250.0, (p99_base, p99_flood, [v["tick_jitter_p99_us"] for _, v in flooded])
+    assert (sim1 - sim0) * 1e-9 > 0.9 * (flood_s - 0.1), (sim1 - sim0, flood_s)
+    overruns = int(vb["overruns"]) - int(base[0][1]["overruns"])
     assert node.alive()
-    print(f"flood: {n} commands in {flood_s:.2f} s ({n / flood_s:.0f}/s), {counted} counted; "
-          f"overruns {vals['overruns']}, jitter p99 {vals['tick_jitter_p99_us']} us")
+    print(f"flood: {n} commands in {flood_s:.2f} s ({n / flood_s:.0f}/s sent, {received_rate:.0f}/s "
+          f"counted by the node), {undecodable} malformed; tick jitter p99 {p99_base:.0f} us before, "
+          f"{p99_flood:.0f} us during; overruns {overruns}")
+
+
+def test_malformed_payloads_on_an_azimuth_thrusters_angle_are_counted(sim, tmp_path):
+    # The Otter with its port propeller on an azimuth mount: thrusters/port/angle exists.
+    text = (vessel_files.REPO / "config" / "vessels" / "otter.yaml").read_text()
+    fixed = "    direction: [1.0, 0.0, 0.0]"
+    first = text.index(fixed)
+    text = text[:first] + "    azimuth: {rate_limit_deg_s: 90.0}" + text[first + len(fixed):]
+    vessel = tmp_path / "otter_azimuth.yaml"
+    vessel.write_text(text)
+    node = sim(scenario_yaml(mode="realtime", rate_hz=50, vessel=str(vessel),
+                             ros_extra="command_timeout_s: 30.0"))
+    p = node.peer
+    assert p.wait_remote("sub", f"rt{NS}/thrusters/port/angle")
+    diag = _diag(p)
+    tf = p.reader("/tf", rt.TFMessage, qos=COLLECT_QOS)
+    angle = p.writer(f"{NS}/thrusters/port/angle", rt.Float64)
+    for x in (diag, tf, angle):
+        Peer.wait_matched(x)
+    topics = [("cmd_wrench", BadWrench), ("cmd_wrench_stamped", BadWrenchStamped),
+              ("thrusters/cmd", BadArray), ("fins/cmd", BadArray),
+              ("thrusters/port/cmd", BadFloat64), ("thrusters/port/angle", BadFloat64),
+              ("thrusters/starboard/cmd", BadFloat64)]
+    names = {name for name, _ in topics}
+    assert _command_topics(node, names) == names
+    per_topic = 20
+    for w, (_, cls) in zip(_malformed_writers(node, topics), topics):
+        for _ in range(per_topic):
+            w.write(cls())
+            time.sleep(0.002)
+    # A NaN and an infinite angle are dropped as non-finite; a good one is obeyed after.
+    angle.write(rt.Float64(math.nan))
+    angle.write(rt.Float64(-math.inf))
+    s = _report(diag, lambda s: int(_values(s)["commands_dropped_undecodable"]) == per_topic * len(topics)
+                and int(_values(s)["commands_dropped_non_finite"]) == 2)
+    vals = _values(s)
+    assert int(vals["commands_dropped"]) == per_topic * len(topics) + 2 and int(vals["commands_received"]) == 0, vals
+    assert s.level < 2 and int(vals["faults"]) == 0
+    a = 0.3  # rad, FLU: toward port; the mount turns at 90 deg/s
+    angle.write(rt.Float64(a))
+
+    def port_yaw(m):
+        for t in m.transforms:
+            if t.child_frame_id == "otter/thruster_port":
+                q = t.transform.rotation
+                return 2 * math.atan2(q.z, q.w)
+        return None
+
+    m = Peer.take_until(tf, lambda m: (y := port_yaw(m)) is not None and abs(y - a) < 1e-6, timeout=5)[-1]
+    assert abs(port_yaw(m) - a) < 1e-6
+    assert node.alive()

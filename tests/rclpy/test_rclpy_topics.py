@@ -8,7 +8,7 @@ from geometry_msgs.msg import Vector3, Wrench
 from rcl_interfaces.msg import Log, ParameterEvent
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.qos import DurabilityPolicy, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 
 from conftest import stamp_ns
@@ -39,7 +39,13 @@ EXPECTED = {
     "/rosout": "rcl_interfaces/msg/Log",
     "/tf": "tf2_msgs/msg/TFMessage",
     "/tf_static": "tf2_msgs/msg/TFMessage",
+    f"{NS}/robot_description": "std_msgs/msg/String",
+    **{f"{NS}/markers/{m}": "visualization_msgs/msg/MarkerArray" for m in ("sea", "loads", "environment", "track")},
 }
+# Sent once, transient local (as robot_state_publisher): a late reader asks for it with that QoS.
+LATCHED = {f"{NS}/robot_description"}
+# At their own rate (ros.markers_rate_hz, 5 Hz by default).
+MARKERS = {t for t in EXPECTED if "/markers/" in t}
 # Types the PyPI wheels do not carry (there is no tf2_msgs wheel).
 NOT_ON_PYPI = {"tf2_msgs"}
 # Published only on an event: /rosout when the node logs, /parameter_events on a change.
@@ -82,7 +88,8 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
         assert qos.reliability == ReliabilityPolicy.RELIABLE, topic
         if topic in ON_EVENT:
             continue  # either durability serves every reader
-        want = DurabilityPolicy.TRANSIENT_LOCAL if topic == "/tf_static" else DurabilityPolicy.VOLATILE
+        latched = topic == "/tf_static" or topic in LATCHED
+        want = DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE
         assert qos.durability == want, f"{topic}: {qos.durability}"
 
     got, skipped = {}, set()
@@ -90,6 +97,10 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
         cls = message_class(type_name)
         if cls is None:
             skipped.add(type_name.split("/")[0])
+            continue
+        if topic in LATCHED:
+            qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            got[(topic, "transient_local")] = peer.collector(cls, topic, qos)
             continue
         for label, qos in (("default", 10), ("sensor_data", qos_profile_sensor_data)):
             got[(topic, label)] = peer.collector(cls, topic, qos)
@@ -125,7 +136,7 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
     for topic in ON_EVENT:
         assert counts[(topic, "default")] >= 1 and counts[(topic, "sensor_data")] >= 1, topic
     for (topic, label), c in counts.items():
-        if topic not in EXPECTED or topic in ON_EVENT or topic == "/diagnostics":
+        if topic not in EXPECTED or topic in ON_EVENT | LATCHED | MARKERS or topic == "/diagnostics":
             continue  # sensors publish at rates of their own; at least one message each, above
         assert c >= 50, f"{topic} [{label}]: {c} messages in 2.5 s at 50 Hz"
 

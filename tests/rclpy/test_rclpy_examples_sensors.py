@@ -32,15 +32,16 @@ class SensorLoop(Loop):
     """A `Loop` whose controller runs on the sensors, its estimate recorded as well; with
     `ned`, simulator and controller on `ned_frd` / `frames:=ned`."""
 
-    def __init__(self, sim, ros, example, name, ned=False):
+    def __init__(self, sim, ros, example, name, ned=False, **values):
         ex = EXAMPLES[name]
         args = ex.ros_args + SENSOR_ARGS[name]
-        text = scenario(name)
+        text = scenario(name, **values)
         if ned:
             text = text.replace("\nros:\n", "\nros:\n  frames: ned_frd\n", 1)
             args += ("-p", "frames:=ned")
         self.ex, self.mode, self.ned = dataclasses.replace(ex, ros_args=args), "lockstep", ned
         domain = next_domain()
+        self.sim_scenario = text
         self.sim = sim(text, domain=domain)
         self.peer = ros(domain, name="observer")
         self.seen = Observed()
@@ -88,7 +89,7 @@ def _settled(loop):
     odom = [by_stamp[k] for k in sorted(by_stamp)]
     t = np.array([(k - t0) * 1e-9 for k in sorted(by_stamp)])
     # Every tick of the whole run observed (that each was answered: no lockstep timeout).
-    duration_s = float(re.search(r"duration_s: *([0-9.]+)", scenario(loop.ex.name)).group(1))
+    duration_s = float(re.search(r"duration_s: *([0-9.]+)", loop.sim_scenario).group(1))
     assert abs(t[-1] - duration_s) < 1e-9 and len(t) == round(duration_s * 20.0) + 1, (t[-1], len(t))
     est = {stamp_ns(e.header.stamp): e for e in loop.estimates}
     rows = [(ti, o, est.get(stamp_ns(o.header.stamp))) for ti, o in zip(t, odom) if ti >= loop.ex.settled_s]

@@ -290,9 +290,9 @@ def lockstep_record(sim, ticks, frames="enu_flu", reset_at=None, seed=1):
             assert p.call(reset, rt.TriggerRequest()).success
         cmd.write(rt.WrenchStamped(header=rt.Header(stamp=o.header.stamp, frame_id=o.child_frame_id),
                                    wrench=rt.Wrench(force=rt.Vector3(60.0, 0.0, 0.0), torque=rt.Vector3(0.0, 0.0, yaw_nm))))
-    time.sleep(0.2)
-    for topic, r in readers.items():
-        got[topic].extend(r.take(N=100))
+    # The last ticks' samples (sent after their odometry), on a loaded machine too.
+    for topic, samples in Peer.collect(readers, 0.5).items():
+        got[topic].extend(samples)
     statics = {tr.child_frame_id: tr for m in Peer.take_until(tf_static, timeout=5.0) for tr in m.transforms}
     node.stop()
     return got, statics

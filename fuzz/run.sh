@@ -4,6 +4,7 @@
 #   bash fuzz/run.sh 10                  # smoke: 10 s per target (tests/run_all.sh)
 #   nice -n 19 bash fuzz/run.sh 1800 10000000 [TARGET...]   # the long runs
 #   bash fuzz/run.sh --build-only        # build every target, run none
+#   FUZZ_CODEGEN_UNITS=16 bash fuzz/run.sh 12   # a quicker build, slower fuzzing (the smoke run)
 # Prints one line per target: executions, seconds, crashes; exits non-zero on a crash (the
 # input is kept in fuzz/artifacts/TARGET/). New corpus entries go to target/fuzz-corpus/.
 set -euo pipefail
@@ -20,7 +21,11 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
   cargo install cargo-fuzz --version 0.13.1 --locked
 fi
 # Stable Rust: -s none (no -Zsanitizer); coverage instrumentation (sancov) works on stable.
-for t in "${targets[@]}"; do cargo fuzz build -s none --target-dir "$repo/target" "$t"; done
+# cargo-fuzz compiles every crate as one codegen unit (the fastest fuzzing, and the slowest
+# build on 2 cores); FUZZ_CODEGEN_UNITS=16 builds quicker, for smoke runs.
+cgu=()
+[ -z "${FUZZ_CODEGEN_UNITS:-}" ] || cgu=(--codegen-units "$FUZZ_CODEGEN_UNITS")
+for t in "${targets[@]}"; do cargo fuzz build -s none "${cgu[@]}" --target-dir "$repo/target" "$t"; done
 [ "$seconds" != "--build-only" ] || exit 0
 
 bin="$repo/target/x86_64-unknown-linux-gnu/release"

@@ -32,10 +32,16 @@ install_pid=$!
 
 cargo build --release --locked
 cargo test --release --locked --no-run
-# The Humble build (24-byte GIDs), in its own target dir so that target/release keeps the
-# default (Jazzy) binary; tested below.
-CARGO_TARGET_DIR="$repo/target/humble" cargo build --release --locked --no-default-features --features ros,humble
-# The fuzz targets (cargo-fuzz, no sanitizer), smoke-run at the end.
+# The Humble build (24-byte GIDs), tested below. In the same target dir, so that only
+# ros2-client and this crate are compiled again; its binary is kept as target/humble/vessel-sim
+# and the default (Jazzy) build is put back in place (fresh: nothing is compiled).
+cargo build --release --locked --no-default-features --features ros,humble
+mkdir -p target/humble
+cp target/release/vessel-sim target/humble/vessel-sim
+cargo build --release --locked
+# The fuzz targets (cargo-fuzz, no sanitizer, 16 codegen units: a quicker build), smoke-run at
+# the end.
+export FUZZ_CODEGEN_UNITS=16
 bash fuzz/run.sh --build-only
 if ! wait "$install_pid"; then
   cat "$install_log" >&2
@@ -50,39 +56,23 @@ if [ "$(id -u)" -ne 0 ]; then
   echo "run_all.sh: the DDS tests need root for 'unshare -n' (a private network namespace)" >&2
   exit 1
 fi
-# Everything DDS runs in a namespace that has only loopback: nothing reaches a real network.
-VESSEL_SIM_RCLPY_DISTROS="$rclpy_distros" unshare -n bash -c '
-  set -e
-  ip link set lo up
-  ip link set lo multicast on
-  ip route add 224.0.0.0/4 dev lo
-  rc=0
-  "$0" -m pytest -q -p no:cacheprovider tests/py "${@:1}" || rc=$?
-  # The rclpy tests of every distribution (a failing run fails the script).
-  bash tests/rclpy/run.sh $VESSEL_SIM_RCLPY_DISTROS || rc=$?
-  exit $rc
-' "$venv/bin/python" "$@"
+# Everything DDS runs in a namespace that has only loopback (tests/netns.sh): nothing reaches
+# a real network. Every phase runs; the script fails at the end if any failed.
+rc=0
+bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider tests/py "$@" || rc=1
+# The rclpy tests of every distribution, side by side.
+bash tests/netns.sh bash tests/rclpy/run.sh $rclpy_distros || rc=1
 
 # The Humble binary built above: a subset of the DDS tests against it, which also checks that
 # the GIDs on the wire are Humble's (test_node_distro.py).
-VESSEL_SIM_BIN="$repo/target/humble/release/vessel-sim" VESSEL_SIM_DISTRO=humble unshare -n bash -c '
-  set -e
-  ip link set lo up
-  ip link set lo multicast on
-  ip route add 224.0.0.0/4 dev lo
-  exec "$0" -m pytest -q -p no:cacheprovider tests/py/test_node_distro.py tests/py/test_node_raw_cdr.py \
-    tests/py/test_node_topics.py tests/py/test_node_services.py tests/py/test_node_params.py tests/py/test_node_loads.py
-' "$venv/bin/python"
+VESSEL_SIM_BIN="$repo/target/humble/vessel-sim" VESSEL_SIM_DISTRO=humble bash tests/netns.sh \
+  "$venv/bin/python" -m pytest -q -p no:cacheprovider tests/py/test_node_distro.py tests/py/test_node_raw_cdr.py \
+  tests/py/test_node_topics.py tests/py/test_node_services.py tests/py/test_node_params.py tests/py/test_node_loads.py \
+  || rc=1
 
 # Hardening: a short soak (one simulated hour in as_fast_as_possible with every topic
 # subscribed: RSS flat within 2 MB, last /clock = ticks x step, no overrun), then a bounded
-# smoke run of each fuzz target (12 s each; cargo-fuzz 0.13.1 installed if missing, about a
-# minute; no sanitizer, the toolchain being stable).
-unshare -n bash -c '
-  set -e
-  ip link set lo up
-  ip link set lo multicast on
-  ip route add 224.0.0.0/4 dev lo
-  exec "$0" tests/bench/soak.py 1 --check
-' "$venv/bin/python"
-bash fuzz/run.sh 12
+# smoke run of each fuzz target (12 s each).
+bash tests/netns.sh "$venv/bin/python" tests/bench/soak.py 1 --check || rc=1
+bash fuzz/run.sh 12 || rc=1
+exit $rc

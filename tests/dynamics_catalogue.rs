@@ -62,9 +62,11 @@ fn remus100_matches_pvs() {
     assert!((weight_n - r["W"].as_f64().unwrap()).abs() < TOL * weight_n);
     assert!((buoyancy_n - r["B"].as_f64().unwrap()).abs() < TOL * buoyancy_n);
     assert!((r_g_m.z - r["r_bg"][2].as_f64().unwrap()).abs() < 1e-15 && r_b_m.norm() == 0.0);
-    // Surge drag 1/2 rho S CD_0 |u| u.
+    // Surge drag 1/2 rho S CD_0 U_r^2: the hull's lift-and-drag term at zero angle of attack.
     let d = 0.5 * 1026.0 * r["S"].as_f64().unwrap() * r["CD_0"].as_f64().unwrap();
-    assert!((v.damping.quadratic[0] - d).abs() < TOL * d);
+    let hull = v.damping.hull_lift_drag.as_ref().unwrap();
+    let x = -hull.force(&Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0))[0];
+    assert!((x - d).abs() < TOL * d, "{x} vs {d}");
     assert_eq!(v.attitude, AttitudeRepresentation::Quaternion);
 }
 

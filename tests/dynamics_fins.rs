@@ -9,6 +9,7 @@ use vessel_sim::config::scenario::Scenario;
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::Environment;
 use vessel_sim::model::simulator::{Commands, Simulator, State};
+use vessel_sim::model::thrusters::ThrustCurve;
 use vessel_sim::model::{Vector3, Vector6};
 
 fn json() -> serde_json::Value {
@@ -80,7 +81,14 @@ fn fin_loads_obey_their_geometry() {
 }
 
 fn remus_sim(nu0: Vector6) -> Simulator {
-    let remus = VesselConfig::from_catalogue("remus100").unwrap().unwrap();
+    let mut remus = VesselConfig::from_catalogue("remus100").unwrap().unwrap();
+    // Without the propeller torque's roll moment the hull is mirror-symmetric, port to
+    // starboard: what these tests of the fins' geometry rely on.
+    for t in &mut remus.thrusters {
+        if let ThrustCurve::Propeller(p) = &mut t.curve {
+            p.torque_moment_scale = 0.0;
+        }
+    }
     Simulator::new(
         remus.vessel,
         remus.thrusters,

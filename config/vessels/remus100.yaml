@@ -1,9 +1,13 @@
 # REMUS 100 AUV (L = 1.6 m, diameter 0.19 m), as Fossen's Python Vehicle Simulator models
 # it: vehicles/remus100.py, commit c717e07 (matrices listed in
 # ../shared/data/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
-# The tail rudder and stern planes are PVS's (lift 1/2 rho U^2 A C_L delta, induced drag
-# 1/2 rho U^2 A C_L delta^2); not modelled here: the advance-ratio dependence of the
-# propeller and the hull's own lift (PVS forceLiftDrag).
+# Every term of PVS's remus100.dynamics is here: the hull's lift and drag in the angle of
+# attack (Beard and McLain's wing form), the linear damping that fades as exp(-3 U_r), the
+# cross-flow drag, the propeller with K_T(J), K_Q(J) and its torque's roll moment, the tail
+# rudder and stern planes (lift 1/2 rho U^2 A C_L delta, induced drag 1/2 rho U^2 A C_L delta^2).
+# Checked against PVS: tests/pvs_auv.rs with tests/data/remus100_pvs.json and traj_remus100_*.
+# As PVS (not physical, kept to agree with it): the propeller's advance speed is the speed
+# over ground, not through the water, and a tenth of the shaft torque reaches the hull.
 name: remus100
 description: >
   REMUS 100 torpedo AUV: a prolate spheroid of semi-axes a = 0.8 m, b = 0.095 m (mass of
@@ -12,6 +16,7 @@ sources:
   - "T. I. Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed., Wiley 2021, Section 8.4.2"
   - "PythonVehicleSimulator vehicles/remus100.py (commit c717e073d7a839dcb5956cf20c595132f1fa249a)"
   - "B. Allen, W. S. Vorus, T. Prestero, Propulsion system performance enhancements on REMUS AUVs, OCEANS 2000"
+  - "R. W. Beard, T. W. McLain, Small Unmanned Aircraft: Theory and Practice, Princeton 2012, Section 4.2 (lift and drag of a wing)"
 attitude: quaternion
 water_density_kg_m3: 1026
 gravity_mps2: 9.81
@@ -36,11 +41,20 @@ added_mass:
 
 damping:
   # PVS's low-speed linear damping: M11/20 s, M22/20 s, M33/20 s, 2 (0.3) w_roll M44,
-  # 2 (0.8) w_pitch M55, M66/1 s with w = sqrt(W (z_g - z_b) / M_ii). PVS fades the surge
-  # and sway terms out as exp(-3 U_r); kept constant here (they are small at speed).
+  # 2 (0.8) w_pitch M55, M66/1 s with w = sqrt(W (z_g - z_b) / M_ii).
   linear_diagonal: [1.5934146784569005, 3.0233510795768757, 3.0233510795768757, 0.5885193649140638, 10.787267243260233, 7.453979431507365]
-  # Surge drag 1/2 rho S CD_0 |u| u, S = 0.7 L D, CD_0 = 0.42 pi b^2 / S (Allen et al.).
-  quadratic_diagonal: [6.108910167110673, 0.0, 0.0, 0.0, 0.0, 0.0]
+  # The surge and sway terms vanish at speed, where the quadratic drag and lift take over:
+  # D_ii exp(-3 U_r) (PVS; Fossen 2021, Section 8.4.2).
+  linear_speed_fade: {rate_s_per_m: 3.0, dofs: [1, 2]}
+  # The hull as a wing of span b = D = 0.19 m and area S = 0.7 L D = 0.2128 m^2 in the angle
+  # of attack atan2(w_r, u_r): C_L = C_L_alpha alpha (C_L_alpha from the aspect ratio),
+  # C_D = CD_0 + C_L^2 / (pi 0.7 AR), CD_0 = 0.42 pi b^2 / S with b = D/2 (Allen et al.'s
+  # C_d = 0.42 on the frontal area): the surge drag at alpha = 0 is 1/2 rho S CD_0 U_r^2.
+  hull_lift_drag:
+    span_m: 0.19
+    area_m2: 0.2128
+    cd_0: 0.05595961914206819
+    oswald_efficiency: 0.7
   # Cross-flow drag as PVS: crossFlowDrag(L, diam, diam, nu_r), rho = 1026, 21 stations.
   cross_flow:
     length_m: 1.6
@@ -57,14 +71,27 @@ restoring:
     cb_m: [0.0, 0.0, 0.0]
 
 thrusters:
-  # Propeller D = 0.14 m, thrust deduction 0.1: f = (1 - t) rho D^4 KT n_rps^2. Ahead KT is
-  # Wageningen KT at the design advance ratio (0.6632: 2.5 m/s at 1525 rpm) = 0.1798,
-  # astern the bollard value KT_0 = 0.4566 (PVS's values), converted to N/(rad/s)^2.
-  # 1525 rpm = 159.70 rad/s; shaft time constant 1 s.
+  # Propeller D = 0.14 m (5.5 in), 3 blades, blade-area ratio 0.718: Wageningen K_T, K_Q at
+  # J = 0 (0.4566, 0.0700) and at the design point J = 0.6632 (2.5 m/s at 1525 rpm: 0.1798,
+  # 0.0312), linear in between (PVS, from MSS wageningen.m); wake fraction 0.056
+  # (V_a = 0.944 U), thrust deduction 0.1 (Allen et al.). 1525 rpm = 159.70 rad/s; shaft
+  # time constant 1 s.
   - name: propeller
     position_m: [-0.8, 0.0, 0.0]
     direction: [1.0, 0.0, 0.0]
-    thrust: {k_ahead: 0.0016155930030022324, k_astern: 0.004102779561572966}
+    thrust:
+      propeller:
+        diameter_m: 0.14
+        kt_bollard: 0.4566
+        kt_design: 0.1798
+        kq_bollard: 0.0700
+        kq_design: 0.0312
+        j_design: 0.6632
+        wake_fraction: 0.056
+        thrust_deduction: 0.1
+        # PVS: roll moment K = Q / 10, "scaled down by a factor of 10 to match experimental results".
+        torque_moment_scale: 0.1
+        advance_speed: speed_over_ground
     time_constant_s: 1.0
     speed_min: -159.69762655748116
     speed_max: 159.69762655748116

@@ -253,6 +253,49 @@ pub const LIFT_SLOPE_PER_RAD: Range = positive(
     "thin-airfoil theory's 2 pi per rad bounds every finite wing",
 );
 pub const DRAG_COEFFICIENT: Range = closed(0.0, 10.0, "", "bluff sections have C_D of 1-2");
+pub const SPEED_FADE_RATE_S_PER_M: Range = closed(
+    0.0,
+    100.0,
+    "s/m",
+    "Fossen's REMUS 100 fades by exp(-3 U_r); 100 s/m fades by 1/e at 1 cm/s",
+);
+pub const OSWALD_EFFICIENCY: Range = positive(
+    1.0,
+    "",
+    "1 for an elliptic lift distribution, 0.7-0.85 for real wings (Beard and McLain 2012)",
+);
+pub const PROPELLER_DIAMETER_M: Range = positive(
+    15.0,
+    "m",
+    "the largest ship propellers are about 10 m across",
+);
+pub const THRUST_COEFFICIENT: Range = closed(
+    0.0,
+    2.0,
+    "",
+    "Wageningen B-series K_T stays below 1 for J >= 0 (bollard K_T of 4-bladed screws about 0.5)",
+);
+pub const TORQUE_COEFFICIENT: Range = closed(
+    0.0,
+    0.5,
+    "",
+    "Wageningen B-series 10 K_Q stays below 2 for J >= 0",
+);
+pub const ADVANCE_RATIO: Range = positive(3.0, "", "B-series open-water charts end below J = 1.6");
+pub const WAKE_FRACTION: Range = closed(
+    -0.5,
+    0.9,
+    "",
+    "ship wake fractions are 0-0.5 (Harvald); slightly negative behind fast or open propellers",
+);
+pub const THRUST_DEDUCTION: Range = closed(
+    -0.5,
+    0.9,
+    "",
+    "thrust deduction fractions are 0-0.3 for ships (Harvald)",
+);
+pub const TORQUE_MOMENT_SCALE: Range =
+    Range::symmetric(1.0, "", "at most the whole shaft torque reaches the hull");
 pub const TAU_MAX_FORCE_N: Range = positive(1.0e10, "N", FORCE_N.source);
 pub const TAU_MAX_MOMENT_NM: Range =
     positive(5.0e12, "N m", "Seawise Giant's weight at its length");

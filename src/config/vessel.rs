@@ -22,6 +22,8 @@
 //!   linear: [[6 x 6]]              # or  linear_diagonal: [6]
 //!   quadratic_diagonal: [6]        # load -d_i |nu_r,i| nu_r,i
 //!   cross_flow: {length_m, draft_m, beam_m | cd_2d, strips: 20, rule: midpoint | pvs_stations}
+//!   linear_speed_fade: {rate_s_per_m: 3.0, dofs: [1, 2]}   # D_ii exp(-k U_r) for these DOFs
+//!   hull_lift_drag: {span_m, area_m2, cd_0, oswald_efficiency: 0.7, lift_slope_per_rad}   # wing form
 //! restoring:
 //!   surface: {matrix: [[6 x 6]]}   # or {waterplane_area_m2, displacement_m3, gm_t_m, gm_l_m, lcf_m}
 //!   underwater: {weight_n, buoyancy_n | displaced_volume_m3, cb_m}   # CG from rigid_body
@@ -31,6 +33,9 @@
 //!     position_m: [-1.0, -0.395, 0.0]
 //!     direction: [1, 0, 0]         # or  azimuth: {rate_limit_deg_s, range_deg: [min, max]}
 //!     thrust: {k_ahead: 0.01108, k_astern: 0.006445}   # or {speed: [..], thrust_n: [..]}
+//!     # or {propeller: {diameter_m, kt_bollard, kt_design, kq_bollard, kq_design, j_design,
+//!     #     wake_fraction, thrust_deduction, torque_moment_scale,
+//!     #     advance_speed: axial_through_water | speed_over_ground}}
 //!     time_constant_s: 0.1
 //!     speed_min: -101.7
 //!     speed_max: 103.9              # rad/s
@@ -43,6 +48,7 @@
 //!     lift_slope_per_rad: 0.5        # C_L_delta
 //!     max_angle_deg: 15
 //!     time_constant_s: 0.1
+//!     induced_drag: true             # 1/2 rho U^2 A C_L_delta delta^2 against x (default)
 //! wind: {...}                      # optional, config::environment::VesselWindConfig
 //! waves: {...}                     # optional, config::rao_files::VesselWaveConfig (RAO files)
 //! current_load: {...}              # optional, config::environment::VesselCurrentLoadConfig
@@ -64,10 +70,10 @@ use super::limits::{self as lim, Range};
 use super::rao_files::VesselWaveConfig;
 use super::ConfigError;
 use crate::model::fins::Fin;
-use crate::model::thrusters::{Orientation, ThrustCurve, Thruster};
+use crate::model::thrusters::{AdvanceSpeed, Orientation, Propeller, ThrustCurve, Thruster};
 use crate::model::vessel::{
     hoerner_cd_2d, AttitudeRepresentation, CoriolisForm, CrossFlowDrag, Damping, ExtraWeights,
-    InertiaAbout, Restoring, RigidBody, StripRule, Vessel,
+    HullLiftDrag, InertiaAbout, LinearSpeedFade, Restoring, RigidBody, StripRule, Vessel,
 };
 use crate::model::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -83,6 +89,7 @@ pub const CATALOGUE: &[(&str, &str)] = &[
         "remus100",
         include_str!("../../config/vessels/remus100.yaml"),
     ),
+    ("torpedo", include_str!("../../config/vessels/torpedo.yaml")),
 ];
 
 /// The folder the catalogue was embedded from (base for relative paths in it).
@@ -213,6 +220,45 @@ pub struct DampingConfig {
     pub quadratic_diagonal: Option<[f64; 6]>,
     #[serde(default)]
     pub cross_flow: Option<CrossFlowConfig>,
+    /// The fade of the linear damping with the relative speed U_r.
+    #[serde(default)]
+    pub linear_speed_fade: Option<LinearSpeedFadeConfig>,
+    /// The hull's lift and drag at an angle of attack (a slender body as a wing).
+    #[serde(default)]
+    pub hull_lift_drag: Option<HullLiftDragConfig>,
+}
+
+/// `damping.linear_speed_fade`: D_ii exp(-k U_r) for the DOFs listed (1-based).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinearSpeedFadeConfig {
+    pub rate_s_per_m: f64,
+    pub dofs: Vec<usize>,
+}
+
+/// `damping.hull_lift_drag`: Beard and McLain's wing form for a slender hull.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HullLiftDragConfig {
+    /// Span b (for a hull of revolution its diameter), m.
+    pub span_m: f64,
+    /// Reference (planform) area S, m^2.
+    pub area_m2: f64,
+    /// Parasitic drag coefficient at zero angle of attack, on S.
+    pub cd_0: f64,
+    /// Oswald efficiency e of the induced drag; default 0.7.
+    #[serde(default = "default_oswald")]
+    pub oswald_efficiency: f64,
+    /// C_L_alpha, 1/rad; default pi AR / (1 + sqrt(1 + (AR/2)^2)), AR = b^2/S.
+    #[serde(default)]
+    pub lift_slope_per_rad: Option<f64>,
+    /// Overrides the vessel's water density for this term.
+    #[serde(default)]
+    pub water_density_kg_m3: Option<f64>,
+}
+
+fn default_oswald() -> f64 {
+    0.7
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -328,6 +374,13 @@ pub struct FinConfig {
     pub max_angle_deg: f64,
     #[serde(default)]
     pub time_constant_s: f64,
+    /// The induced drag 1/2 rho U^2 A C_L_delta delta^2 along -x; default true.
+    #[serde(default = "default_true")]
+    pub induced_drag: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -349,6 +402,43 @@ pub struct ThrustConfig {
     pub speed: Option<Vec<f64>>,
     #[serde(default)]
     pub thrust_n: Option<Vec<f64>>,
+    #[serde(default)]
+    pub propeller: Option<PropellerConfig>,
+}
+
+/// `thrust.propeller`: K_T(J), K_Q(J) linear between bollard (J = 0) and design points.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerConfig {
+    pub diameter_m: f64,
+    pub kt_bollard: f64,
+    pub kt_design: f64,
+    #[serde(default)]
+    pub kq_bollard: f64,
+    #[serde(default)]
+    pub kq_design: f64,
+    pub j_design: f64,
+    #[serde(default)]
+    pub wake_fraction: f64,
+    #[serde(default)]
+    pub thrust_deduction: f64,
+    /// Moment on the hull about the thrust direction per N m of shaft torque (signed: the
+    /// propeller's hand); default 0, the torque not modelled.
+    #[serde(default)]
+    pub torque_moment_scale: f64,
+    #[serde(default)]
+    pub advance_speed: AdvanceSpeedKind,
+    /// Overrides the vessel's water density for this term.
+    #[serde(default)]
+    pub water_density_kg_m3: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AdvanceSpeedKind {
+    #[default]
+    AxialThroughWater,
+    SpeedOverGround,
 }
 
 /// A vessel file read and validated: its config, the model, and where it came from.
@@ -611,10 +701,74 @@ impl VesselConfig {
                 ))
             }
         };
+        let linear_fade = match &d.linear_speed_fade {
+            None => None,
+            Some(f) => {
+                let p = "damping.linear_speed_fade";
+                let rate = within(
+                    &format!("{p}.rate_s_per_m"),
+                    f.rate_s_per_m,
+                    &lim::SPEED_FADE_RATE_S_PER_M,
+                )?;
+                let mut dofs = [false; 6];
+                if f.dofs.is_empty() {
+                    return Err(err(
+                        &format!("{p}.dofs"),
+                        "expected a list of DOFs 1..=6 (1 surge, 2 sway, ... 6 yaw)".into(),
+                    ));
+                }
+                for (k, &i) in f.dofs.iter().enumerate() {
+                    if !(1..=6).contains(&i) {
+                        return Err(err(
+                            &format!("{p}.dofs[{k}]"),
+                            format!("expected a DOF 1..=6 (1 surge, 2 sway, ... 6 yaw), got {i}"),
+                        ));
+                    }
+                    dofs[i - 1] = true;
+                }
+                Some(LinearSpeedFade {
+                    rate_s_per_m: rate,
+                    dofs,
+                })
+            }
+        };
+        let hull_lift_drag = match &d.hull_lift_drag {
+            None => None,
+            Some(h) => {
+                let p = "damping.hull_lift_drag";
+                let span = within(&format!("{p}.span_m"), h.span_m, &lim::BEAM_M)?;
+                let area = within(&format!("{p}.area_m2"), h.area_m2, &lim::AREA_M2)?;
+                let cd_0 = within(&format!("{p}.cd_0"), h.cd_0, &lim::DRAG_COEFFICIENT)?;
+                let e = within(
+                    &format!("{p}.oswald_efficiency"),
+                    h.oswald_efficiency,
+                    &lim::OSWALD_EFFICIENCY,
+                )?;
+                let slope = match h.lift_slope_per_rad {
+                    Some(c) => Some(within(
+                        &format!("{p}.lift_slope_per_rad"),
+                        c,
+                        &lim::LIFT_SLOPE_PER_RAD,
+                    )?),
+                    None => None,
+                };
+                let rho_h = match h.water_density_kg_m3 {
+                    Some(r) => within(
+                        &format!("{p}.water_density_kg_m3"),
+                        r,
+                        &lim::WATER_DENSITY_KG_M3,
+                    )?,
+                    None => rho,
+                };
+                Some(HullLiftDrag::new(rho_h, span, area, cd_0, e, slope))
+            }
+        };
         let damping = Damping {
             linear,
             quadratic,
             cross_flow,
+            linear_fade,
+            hull_lift_drag,
         };
 
         // Restoring.
@@ -793,6 +947,13 @@ impl VesselConfig {
             let th = &t.thrust;
             let pt = format!("{p}.thrust");
             let curve = match (th.k_ahead, th.k_astern, &th.speed, &th.thrust_n) {
+                (None, None, None, None) if th.propeller.is_some() => {
+                    let pp = th.propeller.as_ref().expect("checked");
+                    ThrustCurve::Propeller(propeller(pp, &format!("{pt}.propeller"), rho, &within)?)
+                }
+                _ if th.propeller.is_some() => {
+                    return Err(err(&pt, "expected `propeller` alone, without `k_ahead`/`k_astern` or a table".into()))
+                }
                 (Some(ka), Some(kb), None, None) => {
                     for (k, v) in [("k_ahead", ka), ("k_astern", kb)] {
                         if !(v.is_finite() && v >= 0.0) {
@@ -817,7 +978,7 @@ impl VesselConfig {
                     ThrustCurve::Table { speed: s.clone(), thrust_n: f.clone() }
                 }
                 _ => {
-                    return Err(err(&pt, "expected `k_ahead` and `k_astern` (f = K n|n|), or a table `speed` + `thrust_n`".into()))
+                    return Err(err(&pt, "expected `k_ahead` and `k_astern` (f = K n|n|), a table `speed` + `thrust_n`, or `propeller`".into()))
                 }
             };
             within(
@@ -926,6 +1087,7 @@ impl VesselConfig {
                 lift_coefficient: 0.5 * rho * area * slope,
                 max_angle_rad: f.max_angle_deg.to_radians(),
                 time_constant_s: f.time_constant_s,
+                induced_drag: f.induced_drag,
             });
         }
 
@@ -985,6 +1147,11 @@ pub fn default_tau_max(vessel: &Vessel, g: f64, thrusters: &[Thruster], fins: &[
             ThrustCurve::Table { thrust_n, .. } => {
                 thrust_n.iter().fold(0.0, |a: f64, f| a.max(f.abs()))
             }
+            ThrustCurve::Propeller(_) => t
+                .curve
+                .thrust_n(t.speed_max)
+                .abs()
+                .max(t.curve.thrust_n(t.speed_min).abs()),
         })
         .sum();
     let force = (mass * g).max(full_thrust);
@@ -997,6 +1164,45 @@ pub fn default_tau_max(vessel: &Vessel, g: f64, thrusters: &[Thruster], fins: &[
     let length = rod.max(2.0 * reach);
     let moment = force * length;
     Vector6::new(force, force, force, moment, moment, moment)
+}
+
+/// A `thrust.propeller` section at key path `p` checked and built.
+fn propeller(
+    c: &PropellerConfig,
+    p: &str,
+    rho: f64,
+    within: &dyn Fn(&str, f64, &Range) -> Result<f64, ConfigError>,
+) -> Result<Propeller, ConfigError> {
+    let key = |k: &str| format!("{p}.{k}");
+    let water_density_kg_m3 = match c.water_density_kg_m3 {
+        Some(r) => within(&key("water_density_kg_m3"), r, &lim::WATER_DENSITY_KG_M3)?,
+        None => rho,
+    };
+    Ok(Propeller {
+        diameter_m: within(&key("diameter_m"), c.diameter_m, &lim::PROPELLER_DIAMETER_M)?,
+        water_density_kg_m3,
+        kt_bollard: within(&key("kt_bollard"), c.kt_bollard, &lim::THRUST_COEFFICIENT)?,
+        kt_design: within(&key("kt_design"), c.kt_design, &lim::THRUST_COEFFICIENT)?,
+        kq_bollard: within(&key("kq_bollard"), c.kq_bollard, &lim::TORQUE_COEFFICIENT)?,
+        kq_design: within(&key("kq_design"), c.kq_design, &lim::TORQUE_COEFFICIENT)?,
+        j_design: within(&key("j_design"), c.j_design, &lim::ADVANCE_RATIO)?,
+        wake_fraction: within(&key("wake_fraction"), c.wake_fraction, &lim::WAKE_FRACTION)?,
+        thrust_deduction: within(
+            &key("thrust_deduction"),
+            c.thrust_deduction,
+            &lim::THRUST_DEDUCTION,
+        )?,
+        torque_moment_scale: within(
+            &key("torque_moment_scale"),
+            c.torque_moment_scale,
+            &lim::TORQUE_MOMENT_SCALE,
+        )?,
+        advance_speed: match c.advance_speed {
+            AdvanceSpeedKind::AxialThroughWater => AdvanceSpeed::AxialThroughWater,
+            AdvanceSpeedKind::SpeedOverGround => AdvanceSpeed::SpeedOverGround,
+        },
+        speed_per_rps: 2.0 * std::f64::consts::PI,
+    })
 }
 
 /// A thruster's or fin's name: non-empty, and not one of the names `before` it (its topics

@@ -27,6 +27,9 @@ pub struct Fin {
     pub max_angle_rad: f64,
     /// First-order time constant of the deflection, s (0: it follows its command at once).
     pub time_constant_s: f64,
+    /// With the induced drag 1/2 rho U^2 A C_L_delta delta^2 (PVS's remus100 has it, its
+    /// torpedo's fins do not).
+    pub induced_drag: bool,
 }
 
 impl Fin {
@@ -48,7 +51,12 @@ impl Fin {
         let along_span = v.dot(&self.span_axis);
         let u2 = (v.norm_squared() - along_span * along_span).max(0.0);
         let q = self.lift_coefficient * u2;
-        let f = self.lift_direction * (q * angle_rad) - Vector3::x() * (q * angle_rad * angle_rad);
+        let drag = if self.induced_drag {
+            q * angle_rad * angle_rad
+        } else {
+            0.0
+        };
+        let f = self.lift_direction * (q * angle_rad) - Vector3::x() * drag;
         let m = self.position_m.cross(&f);
         Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
     }

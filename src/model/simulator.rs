@@ -452,8 +452,9 @@ impl Simulator {
         let thrusters = &self.thrusters;
         let steps = &self.thruster_steps;
         let (fins, fin_steps) = (&self.fins, &self.fin_steps);
-        let tau_thrusters0 = thruster_load(thrusters, steps, Stage::Start, h)
-            + fin_load(fins, fin_steps, Stage::Start, &(s.nu - nu_c0));
+        let tau_thrusters0 =
+            thruster_load(thrusters, steps, Stage::Start, h, &s.nu, &(s.nu - nu_c0))
+                + fin_load(fins, fin_steps, Stage::Start, &(s.nu - nu_c0));
         let loads = Loads {
             wind: sample.tau_wind,
             waves: sample.tau_waves,
@@ -480,9 +481,10 @@ impl Simulator {
             let omega = nu.fixed_rows::<3>(3).into_owned();
             let eta = eta_of(x, quaternion, needs_angles, &rot);
             let (nu_c, nu_c_dot) = current_in_body(&rot, &current_ned, &omega);
+            let nu_r = nu - nu_c;
             let tau = tau_held
-                + thruster_load(thrusters, steps, stage, h)
-                + fin_load(fins, fin_steps, stage, &(nu - nu_c));
+                + thruster_load(thrusters, steps, stage, h, &nu, &nu_r)
+                + fin_load(fins, fin_steps, stage, &nu_r);
             let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
             let p_dot = rot * nu.fixed_rows::<3>(0);
             let mut dx = X::zeros();
@@ -552,6 +554,11 @@ impl Simulator {
         }
         st.nu = x1.fixed_rows::<6>(7).into_owned();
         st.nu_dot = slope.fixed_rows::<6>(7).into_owned();
+        // The thrust reported is the end state's, in the end state's flow.
+        let rot1 = attitude_rotation(&x1, quaternion);
+        let (nu_c1, _) =
+            current_in_body(&rot1, &current_ned, &st.nu.fixed_rows::<3>(3).into_owned());
+        let nu_r1 = st.nu - nu_c1;
         for ((ts, th), s) in self
             .thruster_steps
             .iter()
@@ -560,7 +567,7 @@ impl Simulator {
         {
             s.speed = ts.speed.at(Stage::End);
             s.angle_rad = th.angle_after(ts.angle0, ts.angle_command, h);
-            s.thrust_n = th.thrust_n(s.speed);
+            s.thrust_n = th.thrust_in_flow_n(s.speed, s.angle_rad, &st.nu, &nu_r1);
         }
         for (fs, a) in self.fin_steps.iter().zip(st.fin_angles_rad.iter_mut()) {
             *a = fs.at(Stage::End);
@@ -623,14 +630,22 @@ fn eta_of(x: &X, quaternion: bool, needs_angles: bool, rot: &Matrix3) -> Vector6
     }
 }
 
-/// Sum of thruster loads at a stage of the step, with speeds and angles in closed form.
+/// Sum of thruster loads at a stage of the step, with speeds and angles in closed form, in
+/// the stage's flow (`nu` over ground, `nu_r` through the water: a propeller's advance speed).
 #[inline]
-fn thruster_load(thrusters: &[Thruster], steps: &[ThrusterStep], stage: Stage, h: f64) -> Vector6 {
+fn thruster_load(
+    thrusters: &[Thruster],
+    steps: &[ThrusterStep],
+    stage: Stage,
+    h: f64,
+    nu: &Vector6,
+    nu_r: &Vector6,
+) -> Vector6 {
     let mut tau = Vector6::zeros();
     for (th, ts) in thrusters.iter().zip(steps) {
         let speed = ts.speed.at(stage);
         let angle = th.angle_after(ts.angle0, ts.angle_command, stage.offset_s(h));
-        tau += th.generalized_force(th.thrust_n(speed), angle);
+        tau += th.load(speed, angle, nu, nu_r);
     }
     tau
 }

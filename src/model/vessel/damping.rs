@@ -95,7 +95,82 @@ impl CrossFlowDrag {
     }
 }
 
-/// D(nu_r) nu_r = D_lin nu_r + diag(d_quad) |nu_r| nu_r - cross-flow drag.
+/// Lift and drag of a slender hull at an angle of attack in the vertical plane, the hull
+/// taken as a low-aspect-ratio wing (R. W. Beard and T. W. McLain, Small Unmanned
+/// Aircraft, Princeton 2012, Section 4.2; applied to AUV hulls in Fossen 2021, Section 8.4.2):
+/// alpha = atan2(w_r, u_r), U_r = |[u_r, v_r, w_r]|,
+/// C_L = C_L_alpha alpha with C_L_alpha = pi AR / (1 + sqrt(1 + (AR/2)^2)), AR = b^2 / S,
+/// C_D = C_D0 + C_L^2 / (pi e AR) (parasitic plus induced drag, e the Oswald efficiency),
+/// drag 1/2 rho U_r^2 S C_D against the flow, lift 1/2 rho U_r^2 S C_L normal to it in the
+/// x-z plane, both at CO: X = -cos(alpha) F_D + sin(alpha) F_L, Z = -sin(alpha) F_D - cos(alpha) F_L.
+/// Linear lift, no stall: meant for the small angles of attack of a vehicle in transit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HullLiftDrag {
+    /// 1/2 rho S, kg/m.
+    half_rho_area: f64,
+    pub cd_0: f64,
+    pub cl_alpha_per_rad: f64,
+    /// 1 / (pi e AR).
+    induced_drag_factor: f64,
+}
+
+impl HullLiftDrag {
+    /// A hull of span (diameter) `span_m` and reference area `area_m2`; `cl_alpha_per_rad`
+    /// overrides Beard and McLain's slope for the aspect ratio.
+    pub fn new(
+        water_density_kg_m3: f64,
+        span_m: f64,
+        area_m2: f64,
+        cd_0: f64,
+        oswald_efficiency: f64,
+        cl_alpha_per_rad: Option<f64>,
+    ) -> Self {
+        let aspect_ratio = span_m * span_m / area_m2;
+        let cl_alpha = cl_alpha_per_rad.unwrap_or_else(|| {
+            std::f64::consts::PI * aspect_ratio
+                / (1.0 + (1.0 + (0.5 * aspect_ratio).powi(2)).sqrt())
+        });
+        Self {
+            half_rho_area: 0.5 * water_density_kg_m3 * area_m2,
+            cd_0,
+            cl_alpha_per_rad: cl_alpha,
+            induced_drag_factor: 1.0 / (std::f64::consts::PI * oswald_efficiency * aspect_ratio),
+        }
+    }
+
+    /// The load [X, 0, Z, 0, 0, 0] on the craft in the relative flow `nu_r`, N.
+    #[inline]
+    pub fn force(&self, nu_r: &Vector6) -> Vector6 {
+        let (u, v, w) = (nu_r[0], nu_r[1], nu_r[2]);
+        let q = self.half_rho_area * (u * u + v * v + w * w);
+        let alpha = w.atan2(u);
+        let cl = self.cl_alpha_per_rad * alpha;
+        let (lift, drag) = (q * cl, q * (self.cd_0 + cl * cl * self.induced_drag_factor));
+        let (s, c) = alpha.sin_cos();
+        Vector6::new(
+            -c * drag + s * lift,
+            0.0,
+            -s * drag - c * lift,
+            0.0,
+            0.0,
+            0.0,
+        )
+    }
+}
+
+/// Linear damping that fades with the relative speed, as a slender vehicle's does once its
+/// quadratic drag and lift take over (Fossen 2021, Section 8.4.2: D_ii exp(-k U_r)):
+/// D(U_r) = S D S with S = diag(s_i), s_i = exp(-k U_r / 2) for the faded DOFs and 1
+/// otherwise, so a diagonal D_ii becomes D_ii exp(-k U_r) and any dissipative D stays so.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearSpeedFade {
+    /// k, s/m.
+    pub rate_s_per_m: f64,
+    /// Which of the six DOFs fade.
+    pub dofs: [bool; 6],
+}
+
+/// D(nu_r) nu_r = D_lin(U_r) nu_r + diag(d_quad) |nu_r| nu_r - cross-flow drag - hull lift and drag.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Damping {
     /// Linear damping matrix D (positive: the load is -D nu_r).
@@ -103,6 +178,9 @@ pub struct Damping {
     /// Quadratic coefficients d_i >= 0: the load is -d_i |nu_r,i| nu_r,i (d_i = -X_|u|u, ...).
     pub quadratic: Vector6,
     pub cross_flow: Option<CrossFlowDrag>,
+    /// The fade of `linear` with U_r (none: constant).
+    pub linear_fade: Option<LinearSpeedFade>,
+    pub hull_lift_drag: Option<HullLiftDrag>,
 }
 
 impl Damping {
@@ -111,18 +189,31 @@ impl Damping {
             linear: Matrix6::zeros(),
             quadratic: Vector6::zeros(),
             cross_flow: None,
+            linear_fade: None,
+            hull_lift_drag: None,
         }
     }
 
     /// The damping load -D(nu_r) nu_r on the craft, BODY, N and N m.
     #[inline]
     pub fn load(&self, nu_r: &Vector6) -> Vector6 {
-        let mut tau = -(self.linear * nu_r);
+        let mut tau = match &self.linear_fade {
+            None => -(self.linear * nu_r),
+            Some(fade) => {
+                let u_r = (nu_r[0] * nu_r[0] + nu_r[1] * nu_r[1] + nu_r[2] * nu_r[2]).sqrt();
+                let s_faded = (-0.5 * fade.rate_s_per_m * u_r).exp();
+                let s = Vector6::from_fn(|i, _| if fade.dofs[i] { s_faded } else { 1.0 });
+                -(self.linear * nu_r.component_mul(&s)).component_mul(&s)
+            }
+        };
         for i in 0..6 {
             tau[i] -= self.quadratic[i] * nu_r[i].abs() * nu_r[i];
         }
         if let Some(cf) = &self.cross_flow {
             tau += cf.force(nu_r);
+        }
+        if let Some(hull) = &self.hull_lift_drag {
+            tau += hull.force(nu_r);
         }
         tau
     }

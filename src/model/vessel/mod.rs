@@ -8,7 +8,9 @@ pub mod damping;
 pub mod restoring;
 pub mod rigid_body;
 
-pub use damping::{hoerner_cd_2d, CrossFlowDrag, Damping, StripRule};
+pub use damping::{
+    hoerner_cd_2d, CrossFlowDrag, Damping, HullLiftDrag, LinearSpeedFade, StripRule,
+};
 pub use restoring::{ExtraWeights, Restoring};
 pub use rigid_body::{m2c, m2c_times, CoriolisForm, InertiaAbout, RigidBody};
 

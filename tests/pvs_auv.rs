@@ -1,0 +1,324 @@
+//! The REMUS 100 and the torpedo (PVS's four-fin variant of it) against Fossen's Python
+//! Vehicle Simulator itself: mass matrices, the whole right-hand side of one step (hull
+//! lift and drag, the faded linear damping, cross-flow drag, propeller K_T(J), K_Q(J) and
+//! its roll moment, fins, restoring, current) at states away from equilibrium, and 120 s
+//! trajectories (straight, turn, dive; calm and in a current). The references were made
+//! by running PVS unmodified (tests/data/pvs_make_references.py, tests/data/README.md).
+
+mod dynamics_support;
+
+use std::path::Path;
+
+use dynamics_support::{mat6, rel_err, vec6};
+use vessel_sim::config::vessel::{LoadedVessel, VesselConfig};
+use vessel_sim::model::environment::{Environment, EnvironmentSample};
+use vessel_sim::model::kinematics::rotation_zyx;
+use vessel_sim::model::simulator::{Commands, Simulator, State};
+use vessel_sim::model::vessel::current_in_body;
+use vessel_sim::model::{Vector3, Vector6};
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+fn data_path(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+fn json(name: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(data_path(name)).unwrap()).unwrap()
+}
+
+fn catalogue(name: &str) -> LoadedVessel {
+    VesselConfig::from_catalogue(name).unwrap().unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// A PVS trajectory file: header names and rows (the first line is a comment).
+fn trajectory_csv(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(data_path(name)).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// PVS's actuator vector: [fins (rad)..., propeller (rpm)].
+fn split_actuators(u: &[f64]) -> (Vec<f64>, f64) {
+    let (fins, n) = u.split_at(u.len() - 1);
+    (fins.to_vec(), n[0] * RPM)
+}
+
+/// PVS's current: V_c toward beta_c (deg), constant in NED, horizontal.
+fn current_ned(v_c: f64, beta_c_deg: f64) -> Vector3 {
+    let b = beta_c_deg.to_radians();
+    Vector3::new(v_c * b.cos(), v_c * b.sin(), 0.0)
+}
+
+fn matrices_equal_pvs(name: &str) {
+    let r = json(&format!("{name}_pvs.json"));
+    let v = catalogue(name).vessel;
+    for (what, ours, theirs) in [
+        ("M_RB", v.rigid_body.m_rb, mat6(&r["M_RB"])),
+        ("M_A", v.m_a, mat6(&r["M_A"])),
+        ("M", v.m, mat6(&r["M"])),
+        ("M^-1", v.m_inv, mat6(&r["M_inv"])),
+    ] {
+        let e = rel_err(&ours, &theirs);
+        println!("{name} {what}: {e:e}");
+        assert!(e < 1e-9, "{name} {what}: relative error {e:e}");
+    }
+}
+
+/// nu_dot of the whole model at PVS's states: M^-1 (tau - C nu - D nu - g + ...) with every
+/// term, against (nu[k+1] - nu[k]) / h of one PVS dynamics() call with h = 1 s.
+fn one_step_equals_pvs(name: &str) -> f64 {
+    let r = json(&format!("{name}_pvs.json"));
+    let loaded = catalogue(name);
+    let v = &loaded.vessel;
+    let mut worst: f64 = 0.0;
+    for case in r["one_step"].as_array().unwrap() {
+        let eta = vec6(&case["eta"]);
+        let nu = vec6(&case["nu"]);
+        let (fin_angles, n) = split_actuators(&floats(&case["u_actual"]));
+        let rot = rotation_zyx(eta[3], eta[4], eta[5]);
+        let current = current_ned(
+            case["V_c"].as_f64().unwrap(),
+            case["beta_c_deg"].as_f64().unwrap(),
+        );
+        let omega = Vector3::new(nu[3], nu[4], nu[5]);
+        let (nu_c, nu_c_dot) = current_in_body(&rot, &current, &omega);
+        let nu_r = nu - nu_c;
+        let mut tau = Vector6::zeros();
+        for th in &loaded.thrusters {
+            tau += th.load(th.speed_command(n), 0.0, &nu, &nu_r);
+        }
+        for (fin, &a) in loaded.fins.iter().zip(&fin_angles) {
+            tau += fin.generalized_force(fin.angle_command(a, 0.0), &nu_r);
+        }
+        let ours = v.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
+        let want = vec6(&case["nu_dot"]);
+        let e = (ours - want).abs().max() / want.abs().max();
+        println!("{name} one step at nu {nu:?}: {e:e}");
+        assert!(
+            e < 1e-9,
+            "{name} at eta {eta:?} nu {nu:?}: ours {ours:?} vs PVS {want:?} ({e:e})"
+        );
+        worst = worst.max(e);
+    }
+    worst
+}
+
+/// Run the catalogue craft through a PVS case: same inputs held from rest, RK4 at 0.01 s.
+/// (t, eta, nu) every 0.5 s.
+type Samples = Vec<(f64, Vector6, Vector6)>;
+
+fn run_case(name: &str, case: &str) -> (Vec<Vec<f64>>, Samples) {
+    let (header, rows) = trajectory_csv(&format!("traj_{name}_{case}_pvs.csv"));
+    assert_eq!(
+        &header[..13],
+        &["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+    );
+    // The inputs held, as the file's first line gives them.
+    let text = std::fs::read_to_string(data_path(&format!("traj_{name}_{case}_pvs.csv"))).unwrap();
+    let comment = text.lines().next().unwrap();
+    let i = comment.find("u_control = [").unwrap() + "u_control = [".len();
+    let u: Vec<f64> = comment[i..comment[i..].find(']').unwrap() + i]
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    assert_eq!(u.len(), header.len() - 13);
+    let (fins, n) = split_actuators(&u);
+    let v_c: f64 = field(comment, "V_c = ");
+    let beta_c: f64 = field(comment, "beta_c = ");
+    let loaded = catalogue(name);
+    let h = 0.01;
+    let mut sim = Simulator::new(
+        loaded.vessel.clone(),
+        loaded.thrusters.clone(),
+        Environment::calm(),
+        State::at_rest(),
+        h,
+    )
+    .with_fins(loaded.fins.clone());
+    let commands = Commands {
+        thruster_speed: vec![n],
+        fin_angle_rad: fins,
+        ..Default::default()
+    };
+    let sample = EnvironmentSample {
+        current_ned_mps: current_ned(v_c, beta_c),
+        ..Default::default()
+    };
+    let mut out = vec![(0.0, sim.state().eta, sim.state().nu)];
+    let every = 50;
+    for k in 1..=12_000 {
+        sim.step_with_sample(&commands, sample.clone()).unwrap();
+        if k % every == 0 {
+            let s = sim.state();
+            out.push((s.time_s, s.eta, s.nu));
+        }
+    }
+    (rows, out)
+}
+
+fn field(comment: &str, key: &str) -> f64 {
+    let i = comment.find(key).unwrap() + key.len();
+    let rest = &comment[i..];
+    let end = rest.find(' ').unwrap_or(rest.len());
+    rest[..end].trim_end_matches(',').parse().unwrap()
+}
+
+/// What a trajectory comparison found.
+struct Agreement {
+    /// Largest relative difference of the steady values (mean over the last 20 s) of u, w
+    /// and r (those above 1e-2 of the speed scale) and of roll and pitch (above 1 mrad),
+    /// ours vs PVS.
+    steady: f64,
+    /// Largest distance between the positions at equal times over the 120 s, as a fraction
+    /// of the distance PVS's craft travelled.
+    path: f64,
+}
+
+fn compare(name: &str, case: &str) -> Agreement {
+    let (rows, ours) = run_case(name, case);
+    assert_eq!(rows.len(), ours.len());
+    let mut path: f64 = 0.0;
+    let mut travelled: f64 = 0.0;
+    for (k, (row, (t, eta, _))) in rows.iter().zip(&ours).enumerate() {
+        assert!((row[0] - t).abs() < 1e-9, "times {} vs {t}", row[0]);
+        let d = Vector3::new(row[1] - eta[0], row[2] - eta[1], row[3] - eta[2]).norm();
+        path = path.max(d);
+        if k > 0 {
+            let p = &rows[k - 1];
+            travelled += Vector3::new(row[1] - p[1], row[2] - p[2], row[3] - p[3]).norm();
+        }
+    }
+    // Steady values: means over the last 20 s (41 samples).
+    let tail = rows.len() - 41;
+    let mut steady: f64 = 0.0;
+    let u_scale = rows.last().unwrap()[7].abs();
+    for (col, dof, scale) in [(7usize, 0usize, u_scale), (9, 2, u_scale), (12, 5, 1.0)] {
+        let pvs: f64 = rows[tail..].iter().map(|r| r[col]).sum::<f64>() / 41.0;
+        let our: f64 = ours[tail..].iter().map(|o| o.2[dof]).sum::<f64>() / 41.0;
+        if pvs.abs() > 1e-2 * scale {
+            steady = steady.max((our - pvs).abs() / pvs.abs());
+        }
+        println!("{name} {case}: steady nu[{dof}] ours {our:.6} PVS {pvs:.6}");
+    }
+    // Steady roll (the propeller torque's) and pitch, where they are more than 1 mrad.
+    for (col, dof) in [(4usize, 3usize), (5, 4)] {
+        let pvs: f64 = rows[tail..].iter().map(|r| r[col]).sum::<f64>() / 41.0;
+        let our: f64 = ours[tail..].iter().map(|o| o.1[dof]).sum::<f64>() / 41.0;
+        if pvs.abs() > 1e-3 {
+            steady = steady.max((our - pvs).abs() / pvs.abs());
+        }
+        println!("{name} {case}: steady eta[{dof}] ours {our:.6} PVS {pvs:.6}");
+    }
+    let end = ours.last().unwrap();
+    let pvs_end = rows.last().unwrap().clone();
+    println!(
+        "{name} {case}: end z ours {:.4} PVS {:.4}, theta ours {:.4} PVS {:.4}; largest position \
+         difference {path:.4} m over {travelled:.1} m; steady {steady:e}",
+        end.1[2], pvs_end[3], end.1[4], pvs_end[5]
+    );
+    Agreement {
+        steady,
+        path: path / travelled,
+    }
+}
+
+fn check(name: &str, case: &str) -> Agreement {
+    let a = compare(name, case);
+    assert!(
+        a.steady < 0.01,
+        "{name} {case}: steady values differ by {:e}",
+        a.steady
+    );
+    assert!(
+        a.path < 0.02,
+        "{name} {case}: positions differ by {:e} of the path",
+        a.path
+    );
+    a
+}
+
+#[test]
+fn remus100_matrices_equal_pvs() {
+    matrices_equal_pvs("remus100");
+}
+
+#[test]
+fn remus100_one_step_equals_pvs() {
+    one_step_equals_pvs("remus100");
+}
+
+/// PVS gnc.forceLiftDrag itself, against the hull term of the vessel file alone.
+#[test]
+fn remus100_hull_lift_drag_equals_pvs_force_lift_drag() {
+    let r = json("remus100_pvs.json");
+    let v = catalogue("remus100").vessel;
+    let hull = v.damping.hull_lift_drag.as_ref().unwrap();
+    for c in r["force_lift_drag"].as_array().unwrap() {
+        let (alpha, u_r) = (c["alpha"].as_f64().unwrap(), c["U_r"].as_f64().unwrap());
+        let nu_r = Vector6::new(u_r * alpha.cos(), 0.0, u_r * alpha.sin(), 0.0, 0.0, 0.0);
+        let ours = hull.force(&nu_r);
+        let want = vec6(&c["tau"]);
+        let e = (ours - want).abs().max() / want.abs().max();
+        assert!(
+            e < 1e-12,
+            "alpha {alpha} U_r {u_r}: {ours:?} vs PVS {want:?}"
+        );
+    }
+}
+
+#[test]
+fn remus100_straight_turn_dive_follow_pvs() {
+    for case in ["straight", "turn", "dive"] {
+        check("remus100", case);
+    }
+}
+
+#[test]
+fn remus100_in_a_current_follows_pvs() {
+    for case in ["straight_current", "turn_current"] {
+        check("remus100", case);
+    }
+}
+
+#[test]
+fn torpedo_matrices_equal_pvs() {
+    matrices_equal_pvs("torpedo");
+}
+
+#[test]
+fn torpedo_one_step_equals_pvs() {
+    one_step_equals_pvs("torpedo");
+}
+
+#[test]
+fn torpedo_straight_turn_dive_follow_pvs() {
+    for case in [
+        "straight",
+        "turn",
+        "dive",
+        "straight_current",
+        "turn_current",
+    ] {
+        check("torpedo", case);
+    }
+}

@@ -485,19 +485,37 @@ pub struct MarkerPubs {
 pub struct MarkerFeed {
     tx: mpsc::SyncSender<Box<Snapshot>>,
     every_ticks: u64,
+    min_wall_interval: Duration,
     last_wall: Option<Instant>,
 }
 
 impl MarkerFeed {
+    /// A feed that hands a snapshot over every `every_ticks` ticks, at most
+    /// `max_wall_rate_hz` a wall second, and the receiving end (capacity one: a frame
+    /// still being built makes the next one be skipped).
+    pub fn new(every_ticks: u64, max_wall_rate_hz: f64) -> (Self, mpsc::Receiver<Box<Snapshot>>) {
+        let (tx, rx) = mpsc::sync_channel(1);
+        (
+            Self {
+                tx,
+                every_ticks: every_ticks.max(1),
+                min_wall_interval: Duration::from_secs_f64(1.0 / max_wall_rate_hz),
+                last_wall: None,
+            },
+            rx,
+        )
+    }
+
     /// After tick `tick` (stamped `stamp`): on a marker tick, copy what the frame needs.
     pub fn after_tick(&mut self, host: &dyn SimHost, tick: u64, stamp: Time) {
         if !tick.is_multiple_of(self.every_ticks) {
             return;
         }
         let now = Instant::now();
-        if self.last_wall.is_some_and(|t| {
-            now.duration_since(t) < Duration::from_secs_f64(1.0 / MAX_WALL_RATE_HZ)
-        }) {
+        if self
+            .last_wall
+            .is_some_and(|t| now.duration_since(t) < self.min_wall_interval)
+        {
             return;
         }
         self.last_wall = Some(now);
@@ -521,18 +539,37 @@ impl MarkerFeed {
 /// Builds and publishes frames until the feed is dropped; hands the publishers back so
 /// that the caller decides when they go.
 fn run(scene: Scene, pubs: MarkerPubs, rx: mpsc::Receiver<Box<Snapshot>>) -> MarkerPubs {
-    let mut track: VecDeque<V3> = VecDeque::with_capacity(TRACK_POINTS);
+    let mut track = Track::default();
     while let Ok(s) = rx.recv() {
-        if track.len() == TRACK_POINTS {
-            track.pop_front();
-        }
-        track.push_back(V3::new(s.state.eta[0], s.state.eta[1], 0.0));
-        let _ = pubs.sea.publish(scene.sea(&s));
-        let _ = pubs.loads.publish(scene.loads(&s));
-        let _ = pubs.environment.publish(scene.environment(&s));
-        let _ = pubs.track.publish(scene.track(s.stamp, &track));
+        let [sea, loads, environment, track] = scene.frame(&s, &mut track);
+        let _ = pubs.sea.publish(sea);
+        let _ = pubs.loads.publish(loads);
+        let _ = pubs.environment.publish(environment);
+        let _ = pubs.track.publish(track);
     }
     pubs
+}
+
+/// The craft's positions so far (NED), the last `TRACK_POINTS`.
+#[derive(Clone, Debug, Default)]
+pub struct Track(VecDeque<V3>);
+
+impl Scene {
+    /// One frame: sea, loads, environment, track (the track grows by this snapshot).
+    pub fn frame(&self, s: &Snapshot, track: &mut Track) -> [MarkerArray; 4] {
+        if track.0.len() == TRACK_POINTS {
+            track.0.pop_front();
+        }
+        track
+            .0
+            .push_back(V3::new(s.state.eta[0], s.state.eta[1], 0.0));
+        [
+            self.sea(s),
+            self.loads(s),
+            self.environment(s),
+            self.track(s.stamp, &track.0),
+        ]
+    }
 }
 
 /// Create the marker topics and start their thread; None when `rate_hz` is 0.
@@ -571,19 +608,12 @@ pub fn start(
     };
     // Marker ticks are publishing ticks, so every frame has its state on the other topics.
     let per_publication = (publish_rate_hz / rate_hz).round().max(1.0) as u64;
-    let (tx, rx) = mpsc::sync_channel(1);
+    let (feed, rx) = MarkerFeed::new(publish_every * per_publication, MAX_WALL_RATE_HZ);
     let handle = std::thread::Builder::new()
         .name("sim-markers".into())
         .spawn(move || run(scene, pubs, rx))
         .map_err(|e| format!("marker thread: {e}"))?;
-    Ok(Some((
-        MarkerFeed {
-            tx,
-            every_ticks: publish_every * per_publication,
-            last_wall: None,
-        },
-        handle,
-    )))
+    Ok(Some((feed, handle)))
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ overruns, and the last /clock against the tick count of the node's exit summary.
     tests/bench/run_soak.sh 24            # 24 h simulated, as root (private network namespace)
     ... soak.py 1 --check                 # the short soak of tests/run_all.sh: asserts
                                           # RSS flat within 2 MB and /clock = ticks x step
+    tests/bench/run_soak.sh 2 --reliable  # the subscriber with rclpy's default QoS
 """
 
 import json
@@ -19,14 +20,14 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "py"))
 from cyclonedds.core import Policy, Qos  # noqa: E402
 
 import ros_types as rt  # noqa: E402
-from conftest import COLLECT_QOS, Peer, scenario_yaml, stamp_ns, start_node  # noqa: E402
+from conftest import ROS_DEFAULT_QOS, Peer, scenario_yaml, stamp_ns, start_node  # noqa: E402
 from node_bench import FULL_ENV, proc_rss_mb, summary_of  # noqa: E402
 
 NS = "/otter"
 RATE_HZ = 100
-# rclcpp's SensorDataQoS: best effort, keep-last 5. A reliable Python reader would pace the
-# node (its writers wait for reliable readers in as_fast_as_possible) at ~10x, where the
-# soak is about the node, not the peer; `--reliable` measures that case.
+# rclcpp's SensorDataQoS: best effort, keep-last 5. `--reliable` subscribes with rclpy's
+# default instead (reliable, keep-last 10: what a controller gets without choosing), which
+# the node's writers wait for in as_fast_as_possible (lossless).
 SENSOR_QOS = Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(5))
 TOPICS = {
     "/clock": rt.Clock, f"{NS}/odom": rt.Odometry, f"{NS}/pose": rt.PoseStamped,
@@ -74,12 +75,16 @@ def soak(sim_hours, qos):
         if name == "/clock" and got:
             last_clock_ns = max(last_clock_ns, max(stamp_ns(c.clock) for c in got))
     summary = summary_of(node)
-    # After the first minute (wall), or the first tenth of a shorter run.
-    settle = min(60.0, 0.1 * (samples[-1][0] if samples else 0.0))
+    # After the first minute (wall), or the first tenth of a shorter run but at least 10 s:
+    # RustDDS's reliable writers keep every sample, acknowledged or not, until their cache
+    # cleaning every 6 s, so with a reliable subscriber RSS grows for the first 6 s to
+    # about 6 s of samples written, and stays there.
+    settle = min(60.0, max(10.0, 0.1 * (samples[-1][0] if samples else 0.0)))
     after = [s for s in samples if s[0] >= settle]
     base = after[0][2] if after else float("nan")
     result = {
         "sim_hours": sim_hours,
+        "subscriber": "reliable, keep-last 10" if qos is ROS_DEFAULT_QOS else "best effort, keep-last 5",
         "wall_s": round(summary["wall_s"], 1),
         "real_time_factor": round(summary["real_time_factor"], 1),
         "ticks": summary["ticks"],
@@ -101,7 +106,7 @@ def soak(sim_hours, qos):
 def main():
     sim_hours = float(sys.argv[1]) if len(sys.argv) > 1 else 24.0
     check = "--check" in sys.argv
-    node, r = soak(sim_hours, COLLECT_QOS if "--reliable" in sys.argv else SENSOR_QOS)
+    node, r = soak(sim_hours, ROS_DEFAULT_QOS if "--reliable" in sys.argv else SENSOR_QOS)
     print(json.dumps(r, indent=1))
     if check:
         assert node.proc.returncode == 0, node.log()[-2000:]

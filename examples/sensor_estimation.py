@@ -6,7 +6,8 @@ the rclpy nodes turn the sensor messages into these calls (`marine_frames` for t
   magnetometer heading (roll and pitch from the IMU's AHRS output) and the gyro's Euler yaw
   rate; surge speed from the GNSS velocity over ground projected on that heading, the
   antenna's lever-arm velocity omega x r taken out with the gyro; north and east of CO from
-  the fix (`SmallDistanceMap`) less the antenna's lever arm R(Theta) r.
+  the fix (`SmallDistanceMap`) less the antenna's lever arm R(Theta) r, dead-reckoned
+  through an outage with the mean GNSS velocity.
 - `DepthImu` (the REMUS 100): depth of CO from the absolute pressure (p - p_atm) / (rho g)
   less the lever arm's depth R(Theta) r, attitude from the AHRS, rates from the gyro.
 
@@ -146,14 +147,24 @@ class SurfaceEstimate:
     theta_rad: float
     north_m: float | None = None  # of CO; None before the first fix
     east_m: float | None = None
+    speed_fresh: bool = True  # False once the last GNSS velocity is older than max_velocity_age_s
 
 
 class CompassGyroGnss:
     """The Otter's estimator: compass + gyro heading, GNSS speed (see the module text)."""
 
     def __init__(self, declination_rad: float = 0.0, time_constant_s: float = 2.0,
-                 gnss_lever_arm_m=(0.0, 0.0, 0.0), origin: SmallDistanceMap | None = None):
-        """`origin`: the map of the local north and east; None: the first fix is the origin."""
+                 gnss_lever_arm_m=(0.0, 0.0, 0.0), origin: SmallDistanceMap | None = None,
+                 max_velocity_age_s: float = 1.0, dead_reckoning_time_constant_s: float = 10.0):
+        """`origin`: the map of the local north and east; None: the first fix is the origin.
+        `max_velocity_age_s`: beyond it (an outage) the speed is reported stale and the
+        position is dead-reckoned from the last fix with the GNSS velocity averaged over
+        `dead_reckoning_time_constant_s` (one sample in waves can be half a metre per second
+        off the mean)."""
+        self.max_velocity_age_s = max_velocity_age_s
+        self.dead_reckoning_tau_s = dead_reckoning_time_constant_s
+        self._t_vel_s = 0.0
+        self._v_ne_mean: tuple[float, float] | None = None
         self.declination_rad = declination_rad
         self.map = origin
         self._antenna_ne: tuple[float, float] | None = None
@@ -187,8 +198,15 @@ class CompassGyroGnss:
         self._antenna_ne = self.map.north_east(latitude_deg, longitude_deg)
         self._t_fix_s = t_s
 
-    def gnss_velocity(self, v_north_mps: float, v_east_mps: float) -> None:
+    def gnss_velocity(self, t_s: float, v_north_mps: float, v_east_mps: float) -> None:
+        if self._v_ne_mean is None:
+            self._v_ne_mean = (v_north_mps, v_east_mps)
+        else:
+            a = 1.0 - math.exp(-max(t_s - self._t_vel_s, 0.0) / self.dead_reckoning_tau_s)
+            m = self._v_ne_mean
+            self._v_ne_mean = (m[0] + a * (v_north_mps - m[0]), m[1] + a * (v_east_mps - m[1]))
         self._v_ne = (v_north_mps, v_east_mps)
+        self._t_vel_s = t_s
 
     def ready(self) -> bool:
         return self.heading.psi_rad is not None and self._v_ne is not None
@@ -201,14 +219,17 @@ class CompassGyroGnss:
         # Velocity of the antenna along the bow (level), less omega x r of the antenna.
         u_antenna = v_n * math.cos(psi) + v_e * math.sin(psi)
         u = u_antenna - lever_arm_velocity(self._omega, self.gnss_lever_arm_m)[0]
+        fresh = t_s - self._t_vel_s <= self.max_velocity_age_s
         north = east = None
         if self._antenna_ne is not None:
             arm = body_to_ned(self.gnss_lever_arm_m, self._phi, self._theta, psi)
             dt = max(t_s - self._t_fix_s, 0.0)
-            north = self._antenna_ne[0] + v_n * dt - arm[0]
-            east = self._antenna_ne[1] + v_e * dt - arm[1]
+            # Between fixes the last velocity; through an outage the mean one.
+            d_n, d_e = (v_n, v_e) if fresh else self._v_ne_mean
+            north = self._antenna_ne[0] + d_n * dt - arm[0]
+            east = self._antenna_ne[1] + d_e * dt - arm[1]
         return SurfaceEstimate(psi_rad=psi, r_radps=self._omega[2], u_mps=u, phi_rad=self._phi, theta_rad=self._theta,
-                               north_m=north, east_m=east)
+                               north_m=north, east_m=east, speed_fresh=fresh)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,9 @@ Design (Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, ch. 1
   N = l (F_p - F_s); yaw has priority when a propeller saturates; f = k n|n| with separate
   ahead/astern k, so n = sqrt(f / k) with the sign of f.
 - Integrators stop while the allocation saturates (conditional integration, no wind-up).
+- Without a speed measurement (u = None: a GNSS outage) the speed loop has no feedback: the
+  surge force is the feed-forward plus the integral as it was, held (an integral fed a
+  stale speed would wind up and run the craft away).
 """
 
 from __future__ import annotations
@@ -175,9 +178,9 @@ class HeadingSpeedAutopilot:
         self._u_dot_ref = (u_new - self._u_ref) / dt if dt > 0.0 else 0.0
         self._u_ref = u_new
 
-    def update(self, t_s: float, psi_rad: float, r_radps: float, u_mps: float) -> AutopilotOutput:
+    def update(self, t_s: float, psi_rad: float, r_radps: float, u_mps: float | None) -> AutopilotOutput:
         if self._t_s is None:
-            self._start(psi_rad, r_radps, u_mps)
+            self._start(psi_rad, r_radps, 0.0 if u_mps is None else u_mps)
             dt = 0.0
         else:
             dt = max(t_s - self._t_s, 0.0)
@@ -186,7 +189,7 @@ class HeadingSpeedAutopilot:
         m, tu = self.model, self.tuning
         e_psi = wrap_pi(psi_rad - self._psi_ref)
         e_r = r_radps - self._r_ref
-        e_u = u_mps - self._u_ref
+        e_u = 0.0 if u_mps is None else u_mps - self._u_ref
         g, s = self.heading, self.speed
         n_cmd = (
             m.yaw_inertia_kgm2 * self._r_dot_ref
@@ -199,7 +202,8 @@ class HeadingSpeedAutopilot:
         alloc = allocate(x_cmd, n_cmd, m)
         if not alloc.saturated:
             self._int_psi = _clamp(self._int_psi + e_psi * dt, tu.heading_integral_limit_rads)
-            self._int_u = _clamp(self._int_u + e_u * dt, tu.speed_integral_limit_m)
+            if u_mps is not None:
+                self._int_u = _clamp(self._int_u + e_u * dt, tu.speed_integral_limit_m)
         f_p, f_s = alloc.thrust_n
         return AutopilotOutput(
             shaft_speed_radps=alloc.shaft_speed_radps,

@@ -19,7 +19,8 @@ State, by `use_sensors`:
   own samples come after its /clock), so a lockstep run is deterministic; the estimate is
   published on `estimate` (nav_msgs/Odometry: north and east of CO from the fix, less the
   antenna's lever arm, moved on with the GNSS velocity; orientation; surge speed and yaw rate).
-  Until the first compass and GNSS velocity samples the propellers stop.
+  Until the first compass and GNSS velocity samples the propellers stop; while the GNSS
+  velocity is more than 1 s old (an outage) the speed loop holds its thrust.
 Parameters: heading_deg (NED, clockwise from North), speed_mps, frames (`enu` or `ned`, as
 the simulator publishes), use_sensors, declination_deg (local magnetic declination, East
 positive), heading_time_constant_s (compass weight of the filter), gnss_antenna_m (antenna
@@ -84,7 +85,8 @@ class OtterAutopilotNode(Node):
                 gnss_lever_arm_m=list(self.get_parameter("gnss_antenna_m").value),
                 origin=None if math.isnan(lat0) or math.isnan(lon0) else sensor_estimation.SmallDistanceMap(lat0, lon0))
             self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
-            self.estimate_pub = self.create_publisher(Odometry, "estimate", 10)
+            # Deeper than the default 10: a logger or plotter that falls behind loses none.
+            self.estimate_pub = self.create_publisher(Odometry, "estimate", 100)
             self.world_frame = ""
             # The sensors first: a tick waiting beside a sample is taken after it.
             self.create_subscription(Imu, "sensors/imu/imu", self._on_imu, 10)
@@ -146,7 +148,8 @@ class OtterAutopilotNode(Node):
     def _on_gnss_vel(self, msg):
         v = msg.twist.twist.linear
         n, e, _ = marine_frames.world_vector_ned((v.x, v.y, v.z), self.ned)
-        self.gate.add(nanoseconds(msg.header.stamp), 3, lambda: self.nav.gnss_velocity(n, e))
+        t = msg.header.stamp
+        self.gate.add(nanoseconds(t), 3, lambda: self.nav.gnss_velocity(seconds(t), n, e))
         self.world_frame = msg.header.frame_id
 
     def _on_clock(self, msg):
@@ -157,7 +160,8 @@ class OtterAutopilotNode(Node):
         if est is None:
             self._command(stamp, (0.0, 0.0))
             return
-        out = self.law.update(t_s, est.psi_rad, est.r_radps, est.u_mps)
+        # A stale speed (a GNSS outage) is no measurement: the speed loop holds.
+        out = self.law.update(t_s, est.psi_rad, est.r_radps, est.u_mps if est.speed_fresh else None)
         self._command(stamp, out.shaft_speed_radps)
         self._publish_estimate(stamp, est)
 
@@ -181,6 +185,8 @@ class OtterAutopilotNode(Node):
         else:
             o.pose.pose.position.x, o.pose.pose.position.y = est.east_m, est.north_m
         o.pose.covariance[14] = -1.0  # no height estimate
+        if not est.speed_fresh:
+            o.twist.covariance[0] = -1.0  # the surge speed shown is the last one, stale
         self.estimate_pub.publish(o)
 
 

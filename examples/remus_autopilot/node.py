@@ -77,7 +77,8 @@ class RemusAutopilotNode(Node):
                 gravity_mps2=self.get_parameter("gravity_mps2").value,
                 atmospheric_pressure_pa=self.get_parameter("atmospheric_pressure_pa").value)
             self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
-            self.estimate_pub = self.create_publisher(Odometry, "estimate", 10)
+            # Deeper than the default 10: a logger or plotter that falls behind loses none.
+            self.estimate_pub = self.create_publisher(Odometry, "estimate", 100)
             # The sensors first: a tick waiting beside a sample is taken after it.
             self.create_subscription(Imu, "sensors/imu/imu", self._on_imu, 10)
             self.create_subscription(FluidPressure, "sensors/depth/pressure", self._on_pressure, 10)

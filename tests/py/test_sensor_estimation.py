@@ -145,7 +145,7 @@ def test_gnss_position_of_co_is_the_antenna_fix_less_its_lever_arm():
     m_body = body_to_ned(phi, theta, psi).inv().apply(f_nt * np.array([math.cos(inc), 0.0, math.sin(inc)]))
     est.imu(10.0, (0.0, 0.0, 0.0), phi, theta)
     est.magnetometer(10.0, m_body)
-    est.gnss_velocity(1.0, 0.5)
+    est.gnss_velocity(10.0, 1.0, 0.5)
     est.gnss_fix(10.0, True, g["lat2"], g["lon2"])
     got = est.estimate(10.0)
     assert abs(got.psi_rad - psi) < 1e-12
@@ -153,3 +153,32 @@ def test_gnss_position_of_co_is_the_antenna_fix_less_its_lever_arm():
     # Between fixes the position moves on with the GNSS velocity.
     later = est.estimate(10.2)
     assert abs(later.north_m - got.north_m - 0.2) < 1e-12 and abs(later.east_m - got.east_m - 0.1) < 1e-12
+    # An outage: beyond max_velocity_age_s (1 s) the speed is stale, and the position moves on
+    # with the mean velocity: the two samples 10 s apart weighed 1 - e^-1 to the newer.
+    assert got.speed_fresh and est.estimate(11.0).speed_fresh and not est.estimate(11.05).speed_fresh
+    est.gnss_velocity(20.0, 2.0, -0.5)
+    est.gnss_fix(20.0, True, g["lat2"], g["lon2"])
+    w = 1.0 - math.exp(-1.0)
+    mean = (1.0 + w * (2.0 - 1.0), 0.5 + w * (-0.5 - 0.5))
+    base = est.estimate(20.0)
+    out = est.estimate(25.0)
+    assert not out.speed_fresh
+    assert abs(out.north_m - base.north_m - 5.0 * mean[0]) < 1e-9 and abs(out.east_m - base.east_m - 5.0 * mean[1]) < 1e-9
+
+
+def test_otter_speed_loop_holds_its_thrust_without_a_speed_measurement():
+    from otter_autopilot.control_law import HeadingSpeedAutopilot
+
+    law = HeadingSpeedAutopilot()
+    law.set_setpoint(0.0, 1.5)
+    for k in range(400):  # 20 s at 20 Hz, the craft slower than asked: the integral grows
+        law.update(k * 0.05, 0.0, 0.0, 1.2)
+    held = [law.update(20.0 + k * 0.05, 0.0, 0.0, None).tau_x_n for k in range(1, 200)]
+    # Reference settled at 1.5 m/s: feed-forward plus the held integral, the same every tick.
+    assert max(held) - min(held) < 1e-9
+    m, s = law.model, law.speed
+    assert abs(held[0] - (m.surge_damping_nspm * 1.5 - s.ki * law._int_u)) < 1e-9
+    assert law._int_u < -1.0  # it had integrated the shortfall (and kept it)
+    # A measured shortfall pushes harder again.
+    again = law.update(30.0, 0.0, 0.0, 1.2).tau_x_n
+    assert again > held[-1]

@@ -17,8 +17,8 @@ last yaw rate. Equations: ../shared/docs/sensors.md.
 
 `TickGate` makes a lockstep run deterministic: the simulator delivers a tick's samples after
 that tick's /clock, so which of them a controller has seen when it answers depends on timing;
-the gate hands the estimator, at tick t, exactly the samples stamped before t - latency (all
-delivered with earlier ticks), in stamp order.
+the gate hands the estimator, at tick k, exactly the samples stamped before the previous
+tick's time less the latency (delivered two ticks ago or earlier), in stamp order.
 """
 
 from __future__ import annotations
@@ -294,23 +294,40 @@ def quaternion_enu_flu(phi_rad: float, theta_rad: float, psi_rad: float):
 
 
 class TickGate:
-    """Samples held until a tick releases them: at tick t (ns) those stamped before
-    t - latency, in order of stamp, then of `rank` (a fixed order of the sensors, so that
-    samples of one instant are used in the same order whatever order they arrived in)."""
+    """Samples held until a tick releases them: at tick k those stamped before
+    t_(k-slack) - latency (ns), in order of stamp, then of `rank` (a fixed order of the
+    sensors, so that samples of one instant are used in the same order whatever order they
+    arrived in). The simulator sends tick k's samples after tick k's /clock, and its DDS
+    writers can send them even after tick k+1's /clock (measured: a few samples per
+    150 s lockstep run with one tick of slack): two ticks' age (slack 1) is what arrives
+    before the tick that uses it."""
 
-    def __init__(self, latency_s: float = 0.0):
+    def __init__(self, latency_s: float = 0.0, slack_ticks: int = 1):
         self.latency_ns = int(round(latency_s * 1e9))
+        self.slack_ticks = slack_ticks
+        self._ticks: list[int] = []  # the last distinct tick stamps, newest last
         self._held: list[tuple[int, int, int, object]] = []
         self._seq = 0
+        self._released_below_ns: int | None = None
+        self.late = 0  # samples that came after the tick that was to use them
 
     def add(self, stamp_ns: int, rank: int, apply) -> None:
+        if self._released_below_ns is not None and stamp_ns < self._released_below_ns:
+            self.late += 1
         self._seq += 1
         heapq.heappush(self._held, (stamp_ns, rank, self._seq, apply))
 
     def release(self, tick_ns: int) -> int:
-        """Apply the samples due at tick `tick_ns`; returns how many."""
+        """Apply the samples due at tick `tick_ns` (a tick offered again is the same tick);
+        returns how many."""
+        if not self._ticks or tick_ns > self._ticks[-1]:
+            self._ticks = (self._ticks + [tick_ns])[-(self.slack_ticks + 1):]
+        if len(self._ticks) <= self.slack_ticks:
+            return 0
+        below = self._ticks[-1 - self.slack_ticks] - self.latency_ns
         n = 0
-        while self._held and self._held[0][0] < tick_ns - self.latency_ns:
+        while self._held and self._held[0][0] < below:
             heapq.heappop(self._held)[3]()
             n += 1
+        self._released_below_ns = below
         return n

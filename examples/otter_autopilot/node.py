@@ -15,8 +15,9 @@ State, by `use_sensors`:
   `sensors/compass/magnetic_field` and the gyro of `sensors/imu/imu` (roll and pitch from its
   AHRS output) through a complementary filter, surge speed from `sensors/gnss/vel`, position
   from `sensors/gnss/fix`. Each `/clock` message is a tick: the command uses
-  the samples stamped before tick - sensor_latency_s (delivered with earlier ticks: a tick's
-  own samples come after its /clock), so a lockstep run is deterministic; the estimate is
+  the samples stamped before the previous tick less sensor_latency_s (sensor_estimation.TickGate:
+  a tick's own samples come after its /clock, some even after the next one), so a lockstep
+  run is deterministic; the estimate is
   published on `estimate` (nav_msgs/Odometry: north and east of CO from the fix, less the
   antenna's lever arm, moved on with the GNSS velocity; orientation; surge speed and yaw rate).
   Until the first compass and GNSS velocity samples the propellers stop; while the GNSS
@@ -85,6 +86,7 @@ class OtterAutopilotNode(Node):
                 gnss_lever_arm_m=list(self.get_parameter("gnss_antenna_m").value),
                 origin=None if math.isnan(lat0) or math.isnan(lon0) else sensor_estimation.SmallDistanceMap(lat0, lon0))
             self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
+            self._warned_late = False
             # Deeper than the default 10: a logger or plotter that falls behind loses none.
             self.estimate_pub = self.create_publisher(Odometry, "estimate", 100)
             self.world_frame = ""
@@ -156,6 +158,11 @@ class OtterAutopilotNode(Node):
         stamp = msg.clock
         t_s = seconds(stamp)
         self.gate.release(nanoseconds(stamp))
+        if self.gate.late and not self._warned_late:
+            self._warned_late = True
+            self.get_logger().warn(
+                f"a sensor sample came after the tick that was to use it ({self.gate.late} so far): "
+                "the run depends on timing; set sensor_latency_s to the sensors' largest latency_s")
         est = self.nav.estimate(t_s)
         if est is None:
             self._command(stamp, (0.0, 0.0))

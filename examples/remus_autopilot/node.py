@@ -14,8 +14,8 @@ State, by `use_sensors`:
   `sensors/depth/pressure` (sensor_msgs/FluidPressure, (p - p_atm) / (rho g) less the
   sensor's lever arm at the AHRS pitch and roll), attitude from the AHRS orientation and rates
   from the gyro of `sensors/imu/imu`. Each `/clock` message is a tick, answered with the
-  samples stamped before tick - sensor_latency_s (delivered with earlier ticks), so a
-  lockstep run is deterministic; the estimate goes on `estimate` (nav_msgs/Odometry: depth as
+  samples stamped before the previous tick less sensor_latency_s (sensor_estimation.TickGate),
+  so a lockstep run is deterministic; the estimate goes on `estimate` (nav_msgs/Odometry: depth as
   position z, orientation, angular rates). Until the first IMU and pressure samples the fins
   stay neutral.
 Parameters: depth_m, heading_deg (NED, clockwise from North), frames (`enu` or `ned`, as the
@@ -77,6 +77,7 @@ class RemusAutopilotNode(Node):
                 gravity_mps2=self.get_parameter("gravity_mps2").value,
                 atmospheric_pressure_pa=self.get_parameter("atmospheric_pressure_pa").value)
             self.gate = sensor_estimation.TickGate(self.get_parameter("sensor_latency_s").value)
+            self._warned_late = False
             # Deeper than the default 10: a logger or plotter that falls behind loses none.
             self.estimate_pub = self.create_publisher(Odometry, "estimate", 100)
             # The sensors first: a tick waiting beside a sample is taken after it.
@@ -127,6 +128,11 @@ class RemusAutopilotNode(Node):
     def _on_clock(self, msg):
         stamp = msg.clock
         self.gate.release(nanoseconds(stamp))
+        if self.gate.late and not self._warned_late:
+            self._warned_late = True
+            self.get_logger().warn(
+                f"a sensor sample came after the tick that was to use it ({self.gate.late} so far): "
+                "the run depends on timing; set sensor_latency_s to the sensors' largest latency_s")
         est = self.nav.estimate()
         if est is None:
             self._command(stamp, 0.0, 0.0)

@@ -100,17 +100,22 @@ def test_depth_from_pressure_removes_the_atmosphere_and_the_lever_arm():
     assert abs(got.down_m - z_co) < 1e-9 and got.q_radps == 0.01
 
 
-def test_tick_gate_releases_what_was_stamped_before_the_tick_less_latency_in_a_fixed_order():
+def test_tick_gate_releases_what_was_stamped_before_the_previous_tick_less_latency_in_a_fixed_order():
     seen = []
     gate = se.TickGate(latency_s=0.1)
     # Arrival order shuffled; one instant carries two sensors (rank 0 before rank 1).
     for stamp_ms, rank in [(200, 1), (100, 0), (200, 0), (50, 1), (300, 0)]:
         gate.add(stamp_ms * 1_000_000, rank, lambda s=stamp_ms, r=rank: seen.append((s, r)))
-    assert gate.release(300_000_000) == 2  # stamped before 0.3 s - 0.1 s: not 0.2 s itself
+    assert gate.release(250_000_000) == 0  # the first tick: no previous one
+    assert gate.release(250_000_000) == 0  # offered again: the same tick
+    assert gate.release(300_000_000) == 2  # stamped before 0.25 s - 0.1 s
     assert seen == [(50, 1), (100, 0)]
-    assert gate.release(300_000_001) == 2
-    assert seen[2:] == [(200, 0), (200, 1)]
-    assert gate.release(400_000_000) == 0 and gate.release(400_000_001) == 1 and seen[-1] == (300, 0)
+    assert gate.release(350_000_000) == 0  # before 0.3 s - 0.1 s: not 0.2 s itself
+    assert gate.release(400_000_000) == 2
+    assert seen[2:] == [(200, 0), (200, 1)] and gate.late == 0
+    gate.add(240_000_000, 0, lambda: seen.append((240, 0)))  # came after the tick due to use it
+    assert gate.late == 1
+    assert gate.release(450_000_000) == 1 and seen[-1] == (240, 0)
 
 
 @pytest.mark.parametrize("lat0, lon0", [(63.44, 10.40), (-33.86, 151.21), (0.5, 179.99), (85.0, 0.0)])

@@ -65,6 +65,7 @@ class SensorLoop(Loop):
             if n != seen:
                 seen, quiet_since = n, time.monotonic()
         super().close()
+        self.late = "came after the tick" in self.controller.log()
 
     def heading_deg(self, odometry):
         """NED heading of an odometry message in this loop's convention."""
@@ -240,6 +241,9 @@ def test_examples_on_their_sensors_close_their_loops_in_lockstep(sim, ros, examp
               f"{summary.get('sim_time_s')} s simulated ({wall_s:.1f} s wall, the four at once)")
         assert summary.get("lockstep_timeouts") == 0, summary
     assert not failures, failures
+    # Lockstep on the sensors is deterministic only if every sample reached the controller
+    # before the tick that used it (the node warns otherwise).
+    assert not [lp.ex.name for lp in loops if lp.late], "a sensor sample came after the tick that was to use it"
     enu, ned = (lp.series for lp in loops[:2])
     diff = np.abs(enu - ned).max(axis=1)
     print(f"{distro()} the Otter on ENU/FLU and on NED/FRD: heading and surge differ by at most "

@@ -5,7 +5,7 @@
 # attack (Beard and McLain's wing form), the linear damping that fades as exp(-3 U_r), the
 # cross-flow drag, the propeller with K_T(J), K_Q(J) and its torque's roll moment, the tail
 # rudder and stern planes (lift 1/2 rho U^2 A C_L delta, induced drag 1/2 rho U^2 A C_L delta^2).
-# Checked against PVS: tests/pvs_auv.rs with tests/data/remus100_pvs.json and traj_remus100_*.
+# Checked against PVS: tests/pvs_craft.rs with tests/data/remus100_pvs.json and traj_remus100_*.
 # As PVS (not physical, kept to agree with it): the propeller's advance speed is the speed
 # over ground, not through the water, and a tenth of the shaft torque reaches the hull.
 name: remus100

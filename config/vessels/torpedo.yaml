@@ -3,7 +3,7 @@
 # commit c717e07. SI; CO at the centre of the hull. The hull, its lift and drag, damping and
 # propeller are remus100's (see remus100.yaml for each term's source); the differences are
 # four tail fins in a cross, each deflected on its own, with lift but no induced drag, and a
-# faster shaft (time constant 0.1 s). Checked against PVS: tests/pvs_auv.rs with
+# faster shaft (time constant 0.1 s). Checked against PVS: tests/pvs_craft.rs with
 # tests/data/torpedo_pvs.json and traj_torpedo_*.
 # As PVS (not physical, kept to agree with it): the propeller's advance speed is the speed
 # over ground, not through the water, and a tenth of the shaft torque reaches the hull.

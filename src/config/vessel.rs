@@ -14,10 +14,11 @@
 //!   cg_m: [0.153125, 0.0, -0.246875]   # CG in BODY from CO
 //!   inertia_about: cg              # cg | co
 //!   inertia_kg_m2: [[..], [..], [..]]
-//!   coriolis: linear_velocity_independent   # (8), default | lagrangian (7)
+//!   coriolis: linear_velocity_independent   # (8), default | lagrangian (7) | neglected (C_RB = 0)
 //! added_mass:                      # M_A, positive (= -X_udot, ...), about CO
 //!   matrix: [[6 x 6]]              # or  diagonal: [6]
 //!   neglect_coriolis: [[5, 1]]     # C_A entries [row, col] (1-based) set to 0, with transposes
+//!   coriolis: theorem1             # default | neglected: C_A = 0 and no M_A nu_c_dot (linear model)
 //! damping:
 //!   linear: [[6 x 6]]              # or  linear_diagonal: [6]
 //!   quadratic_diagonal: [6]        # load -d_i |nu_r,i| nu_r,i
@@ -90,6 +91,7 @@ pub const CATALOGUE: &[(&str, &str)] = &[
         include_str!("../../config/vessels/remus100.yaml"),
     ),
     ("torpedo", include_str!("../../config/vessels/torpedo.yaml")),
+    ("semisub", include_str!("../../config/vessels/semisub.yaml")),
 ];
 
 /// The folder the catalogue was embedded from (base for relative paths in it).
@@ -183,6 +185,8 @@ pub enum CoriolisKind {
     #[default]
     LinearVelocityIndependent,
     Lagrangian,
+    /// C_RB = 0 (a linear low-speed model).
+    Neglected,
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -207,6 +211,17 @@ pub struct AddedMassConfig {
     /// transposes: e.g. the Munk moments [[5, 1], [5, 3], [6, 1], [6, 2]].
     #[serde(default)]
     pub neglect_coriolis: Vec<[usize; 2]>,
+    /// `neglected`: C_A = 0 and no M_A nu_c_dot, a linear model (default `theorem1`).
+    #[serde(default)]
+    pub coriolis: AddedMassCoriolisKind,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AddedMassCoriolisKind {
+    #[default]
+    Theorem1,
+    Neglected,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
@@ -569,6 +584,7 @@ impl VesselConfig {
         let form = match rb.coriolis {
             CoriolisKind::LinearVelocityIndependent => CoriolisForm::LinearVelocityIndependent,
             CoriolisKind::Lagrangian => CoriolisForm::Lagrangian,
+            CoriolisKind::Neglected => CoriolisForm::Neglected,
         };
         for i in 0..3 {
             // The radius of gyration sqrt(I_ii / m) is a length of the craft.
@@ -889,6 +905,7 @@ impl VesselConfig {
             neglect.push((i - 1, j - 1));
         }
         vessel.neglect_c_a_terms(&neglect);
+        vessel.c_a_none = self.added_mass.coriolis == AddedMassCoriolisKind::Neglected;
 
         // Thrusters.
         let mut thrusters = Vec::with_capacity(self.thrusters.len());

@@ -63,6 +63,9 @@ pub struct Vessel {
     pub c_a_keep: Option<Matrix6>,
     /// The neglected entries as a list (both (i, j) and (j, i)), for the fast product.
     c_a_neglected: Vec<(usize, usize)>,
+    /// A linear model: C_A = 0, and the current's M_A nu_c_dot (-S(nu2) v_c, a product of
+    /// velocities like C_A's) left out with it.
+    pub c_a_none: bool,
 }
 
 impl Vessel {
@@ -91,6 +94,7 @@ impl Vessel {
             attitude,
             c_a_keep: None,
             c_a_neglected: Vec::new(),
+            c_a_none: false,
         })
     }
 
@@ -118,6 +122,9 @@ impl Vessel {
 
     /// C_A(nu_r) by Theorem 1.
     pub fn c_a(&self, nu_r: &Vector6) -> Matrix6 {
+        if self.c_a_none {
+            return Matrix6::zeros();
+        }
         match &self.c_a_keep {
             None => m2c(&self.m_a, nu_r),
             Some(keep) => m2c(&self.m_a, nu_r).component_mul(keep),
@@ -127,6 +134,9 @@ impl Vessel {
     /// C_A(nu_r) nu_r.
     #[inline]
     pub fn c_a_force(&self, nu_r: &Vector6) -> Vector6 {
+        if self.c_a_none {
+            return Vector6::zeros();
+        }
         if self.c_a_keep.is_none() {
             return m2c_times(&self.m_a, nu_r);
         }
@@ -168,9 +178,11 @@ impl Vessel {
         tau: &Vector6,
     ) -> Vector6 {
         let nu_r = nu - nu_c;
-        let rhs = tau - self.rigid_body.coriolis_force(nu) + self.hydrodynamic_load(&nu_r)
-            - self.restoring_lhs(eta, rot)
-            + self.m_a * nu_c_dot;
+        let mut rhs = tau - self.rigid_body.coriolis_force(nu) + self.hydrodynamic_load(&nu_r)
+            - self.restoring_lhs(eta, rot);
+        if !self.c_a_none {
+            rhs += self.m_a * nu_c_dot;
+        }
         self.m_inv * rhs
     }
 

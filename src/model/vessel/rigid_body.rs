@@ -12,6 +12,9 @@ pub enum CoriolisForm {
     LinearVelocityIndependent,
     /// Eq. (7): Theorem 1 applied to M_RB.
     Lagrangian,
+    /// C_RB = 0: a linear model for low speed (station keeping), where the Coriolis and
+    /// centripetal forces, products of velocities, are second order (Fossen 2021, Section 7.3).
+    Neglected,
 }
 
 /// Where the inertia dyadic of a vessel file is taken about.
@@ -75,6 +78,7 @@ impl RigidBody {
     /// angular part is nu2, which is all the dynamics ever uses.
     pub fn c_rb(&self, nu: &Vector6) -> Matrix6 {
         match self.coriolis_form {
+            CoriolisForm::Neglected => Matrix6::zeros(),
             CoriolisForm::Lagrangian => m2c(&self.m_rb, nu),
             CoriolisForm::LinearVelocityIndependent => {
                 let w = nu.fixed_rows::<3>(3).into_owned();
@@ -93,6 +97,7 @@ impl RigidBody {
     #[inline]
     pub fn coriolis_force(&self, nu: &Vector6) -> Vector6 {
         match self.coriolis_form {
+            CoriolisForm::Neglected => Vector6::zeros(),
             CoriolisForm::Lagrangian => m2c_times(&self.m_rb, nu),
             CoriolisForm::LinearVelocityIndependent => {
                 let v = nu.fixed_rows::<3>(0).into_owned();

@@ -1,9 +1,11 @@
-//! The REMUS 100 and the torpedo (PVS's four-fin variant of it) against Fossen's Python
-//! Vehicle Simulator itself: mass matrices, the whole right-hand side of one step (hull
-//! lift and drag, the faded linear damping, cross-flow drag, propeller K_T(J), K_Q(J) and
-//! its roll moment, fins, restoring, current) at states away from equilibrium, and 120 s
-//! trajectories (straight, turn, dive; calm and in a current). The references were made
-//! by running PVS unmodified (tests/data/pvs_make_references.py, tests/data/README.md).
+//! The REMUS 100, the torpedo (PVS's four-fin variant of it) and the DP semisubmersible
+//! against Fossen's Python Vehicle Simulator itself: mass matrices, the whole right-hand
+//! side of one step (hull lift and drag, the faded linear damping, cross-flow drag,
+//! propeller K_T(J), K_Q(J) and its roll moment, fins, restoring, current; the semisub's
+//! linear model and thruster layout) at states away from equilibrium, and 120 s
+//! trajectories (straight, turn, and for the AUVs a dive; calm and in a current). The
+//! references were made by running PVS unmodified (tests/data/pvs_make_references.py,
+//! tests/data/README.md).
 
 mod dynamics_support;
 
@@ -14,7 +16,7 @@ use vessel_sim::config::vessel::{LoadedVessel, VesselConfig};
 use vessel_sim::model::environment::{Environment, EnvironmentSample};
 use vessel_sim::model::kinematics::rotation_zyx;
 use vessel_sim::model::simulator::{Commands, Simulator, State};
-use vessel_sim::model::vessel::current_in_body;
+use vessel_sim::model::vessel::{current_in_body, Restoring};
 use vessel_sim::model::{Vector3, Vector6};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -57,10 +59,15 @@ fn trajectory_csv(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-/// PVS's actuator vector: [fins (rad)..., propeller (rpm)].
-fn split_actuators(u: &[f64]) -> (Vec<f64>, f64) {
+/// PVS's actuator vector as (thruster speeds, fin angles): for the AUVs [fins (rad)...,
+/// propeller (rpm)], our propeller speed in rad/s; for the semisub six speeds in rpm, the
+/// unit of its vessel file.
+fn split_actuators(name: &str, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    if name == "semisub" {
+        return (u.to_vec(), vec![]);
+    }
     let (fins, n) = u.split_at(u.len() - 1);
-    (fins.to_vec(), n[0] * RPM)
+    (vec![n[0] * RPM], fins.to_vec())
 }
 
 /// PVS's current: V_c toward beta_c (deg), constant in NED, horizontal.
@@ -72,12 +79,22 @@ fn current_ned(v_c: f64, beta_c_deg: f64) -> Vector3 {
 fn matrices_equal_pvs(name: &str) {
     let r = json(&format!("{name}_pvs.json"));
     let v = catalogue(name).vessel;
-    for (what, ours, theirs) in [
-        ("M_RB", v.rigid_body.m_rb, mat6(&r["M_RB"])),
-        ("M_A", v.m_a, mat6(&r["M_A"])),
+    let mut pairs = vec![
         ("M", v.m, mat6(&r["M"])),
         ("M^-1", v.m_inv, mat6(&r["M_inv"])),
-    ] {
+    ];
+    if name == "semisub" {
+        // PVS keeps M = M_RB + M_A only, and the linear D and G.
+        let Restoring::Surface { g } = v.restoring else {
+            panic!("the semisub has a G matrix")
+        };
+        pairs.push(("D", v.damping.linear, mat6(&r["D"])));
+        pairs.push(("G", g, mat6(&r["G"])));
+    } else {
+        pairs.push(("M_RB", v.rigid_body.m_rb, mat6(&r["M_RB"])));
+        pairs.push(("M_A", v.m_a, mat6(&r["M_A"])));
+    }
+    for (what, ours, theirs) in pairs {
         let e = rel_err(&ours, &theirs);
         println!("{name} {what}: {e:e}");
         assert!(e < 1e-9, "{name} {what}: relative error {e:e}");
@@ -94,7 +111,7 @@ fn one_step_equals_pvs(name: &str) -> f64 {
     for case in r["one_step"].as_array().unwrap() {
         let eta = vec6(&case["eta"]);
         let nu = vec6(&case["nu"]);
-        let (fin_angles, n) = split_actuators(&floats(&case["u_actual"]));
+        let (speeds, fin_angles) = split_actuators(name, &floats(&case["u_actual"]));
         let rot = rotation_zyx(eta[3], eta[4], eta[5]);
         let current = current_ned(
             case["V_c"].as_f64().unwrap(),
@@ -104,7 +121,8 @@ fn one_step_equals_pvs(name: &str) -> f64 {
         let (nu_c, nu_c_dot) = current_in_body(&rot, &current, &omega);
         let nu_r = nu - nu_c;
         let mut tau = Vector6::zeros();
-        for th in &loaded.thrusters {
+        assert_eq!(speeds.len(), loaded.thrusters.len());
+        for (th, &n) in loaded.thrusters.iter().zip(&speeds) {
             tau += th.load(th.speed_command(n), 0.0, &nu, &nu_r);
         }
         for (fin, &a) in loaded.fins.iter().zip(&fin_angles) {
@@ -142,7 +160,7 @@ fn run_case(name: &str, case: &str) -> (Vec<Vec<f64>>, Samples) {
         .map(|x| x.trim().parse().unwrap())
         .collect();
     assert_eq!(u.len(), header.len() - 13);
-    let (fins, n) = split_actuators(&u);
+    let (speeds, fins) = split_actuators(name, &u);
     let v_c: f64 = field(comment, "V_c = ");
     let beta_c: f64 = field(comment, "beta_c = ");
     let loaded = catalogue(name);
@@ -156,7 +174,7 @@ fn run_case(name: &str, case: &str) -> (Vec<Vec<f64>>, Samples) {
     )
     .with_fins(loaded.fins.clone());
     let commands = Commands {
-        thruster_speed: vec![n],
+        thruster_speed: speeds,
         fin_angle_rad: fins,
         ..Default::default()
     };
@@ -320,5 +338,45 @@ fn torpedo_straight_turn_dive_follow_pvs() {
         "turn_current",
     ] {
         check("torpedo", case);
+    }
+}
+
+#[test]
+fn semisub_matrices_equal_pvs() {
+    matrices_equal_pvs("semisub");
+}
+
+/// PVS's thrust configuration B (surge, sway and yaw per n|n|, rpm^2) against the vessel
+/// file's thrusters: column i is K_i [d_i; r_i x d_i] in those three DOFs.
+#[test]
+fn semisub_thrusters_equal_pvs_b() {
+    let r = json("semisub_pvs.json");
+    let loaded = catalogue("semisub");
+    assert_eq!(loaded.thrusters.len(), 6);
+    for (i, th) in loaded.thrusters.iter().enumerate() {
+        let tau = th.load(1.0, 0.0, &Vector6::zeros(), &Vector6::zeros());
+        for (row, dof) in [(0usize, 0usize), (1, 1), (2, 5)] {
+            let want = r["B"][row][i].as_f64().unwrap();
+            assert!(
+                (tau[dof] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "thruster {i} DOF {dof}: {} vs {want}",
+                tau[dof]
+            );
+        }
+        assert_eq!((tau[2], tau[3], tau[4]), (0.0, 0.0, 0.0));
+        let n_max = r["n_max"][i].as_f64().unwrap();
+        assert_eq!((th.speed_min, th.speed_max), (-n_max, n_max));
+    }
+}
+
+#[test]
+fn semisub_one_step_equals_pvs() {
+    one_step_equals_pvs("semisub");
+}
+
+#[test]
+fn semisub_ahead_turn_and_current_follow_pvs() {
+    for case in ["ahead", "turn", "ahead_current"] {
+        check("semisub", case);
     }
 }

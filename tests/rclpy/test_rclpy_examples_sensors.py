@@ -2,8 +2,9 @@
 ground truth, in lockstep on their example scenarios, as the README runs them. The
 thresholds hold against the ground truth (`odom`, recorded by an observer of the test's own);
 beside it the test prints the error the controller believed it had (from the node's own
-`estimate`) and the estimation error (estimate against truth at the same stamp). Three runs
-at once, each on its own simulator and domain: the Otter on ENU/FLU and on NED/FRD, the REMUS."""
+`estimate`) and the estimation error (estimate against truth at the same stamp). Four runs
+at once, each on its own simulator and domain: the Otter on ENU/FLU and on NED/FRD (the same
+run, tick by tick), the REMUS, and the Otter through a 30 s GNSS outage."""
 
 import dataclasses
 import math
@@ -53,7 +54,7 @@ class SensorLoop(Loop):
         self.controller = example(f"{ex.name}/node.py", *self.ex.ros_args, domain=domain)
 
     def close(self):
-        # One Python observer for three fast lockstep runs falls seconds behind on a loaded
+        # One Python observer for four fast lockstep runs falls seconds behind on a loaded
         # machine; what it has not taken waits in its DDS reader (depth 5000): take it all.
         deadline = time.monotonic() + 60.0
         seen = -1

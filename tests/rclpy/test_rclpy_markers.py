@@ -113,8 +113,10 @@ def test_markers_frames_sizes_and_content(sim, ros):
         (track,) = got["track"][frame].markers
         assert (track.ns, track.type, track.header.frame_id) == ("otter/track", Marker.LINE_STRIP, "world")
         assert np.abs(xyz(track.points[-1]) - [pos.x, pos.y, 0.0]).max() < 1e-9
+        # A point for every marker tick so far (0.2 s apart from 0.2 s), frames skipped or not.
+        assert len(track.points) == round(stamp / 200_000_000), (len(track.points), stamp)
         checked += 1
     assert checked >= 5, f"only {checked} marker frames had their tick's state topics"
-    # The track grows by one point a frame, in order.
+    # The track grows frame by frame.
     lengths = [len(m.markers[0].points) for m in got["track"]]
     assert lengths == sorted(lengths) and lengths[-1] > lengths[0]

@@ -18,8 +18,8 @@
 //! - `markers/environment`: the wind (one hull length per 10 m/s, drawn a quarter hull
 //!   length above the water) and the current (one hull length per 1 m/s) at the craft, as
 //!   the air and water move, world frame.
-//! - `markers/track`: the craft's path so far, a LINE_STRIP of the last `TRACK_POINTS`
-//!   marker ticks, world frame.
+//! - `markers/track`: the craft's path so far, a LINE_STRIP of its position at each of the
+//!   last `TRACK_POINTS` marker ticks (also those whose frame was skipped), world frame.
 
 use std::collections::VecDeque;
 use std::sync::mpsc;
@@ -149,6 +149,10 @@ pub struct Snapshot {
     pub state: State,
     pub output: StepOutput,
     pub sea: Option<Sea>,
+    /// The craft's positions (NED north, east; z = 0) at each marker tick since the last
+    /// snapshot handed over, this one's last: the track keeps every marker tick even when
+    /// frames are skipped (wall-rate limit, a busy marker thread).
+    pub track: Vec<V3>,
 }
 
 /// The scales and names a frame needs, fixed for a run.
@@ -487,6 +491,8 @@ pub struct MarkerFeed {
     every_ticks: u64,
     min_wall_interval: Duration,
     last_wall: Option<Instant>,
+    /// Track points not yet handed over.
+    pending: Vec<V3>,
 }
 
 impl MarkerFeed {
@@ -501,6 +507,7 @@ impl MarkerFeed {
                 every_ticks: every_ticks.max(1),
                 min_wall_interval: Duration::from_secs_f64(1.0 / max_wall_rate_hz),
                 last_wall: None,
+                pending: Vec::with_capacity(TRACK_POINTS),
             },
             rx,
         )
@@ -511,6 +518,11 @@ impl MarkerFeed {
         if !tick.is_multiple_of(self.every_ticks) {
             return;
         }
+        if self.pending.len() == TRACK_POINTS {
+            self.pending.remove(0);
+        }
+        let eta = &host.state().eta;
+        self.pending.push(V3::new(eta[0], eta[1], 0.0));
         let now = Instant::now();
         if self
             .last_wall
@@ -530,9 +542,16 @@ impl MarkerFeed {
                 north_m: w.north_m,
                 east_m: w.east_m,
             }),
+            track: std::mem::replace(&mut self.pending, Vec::with_capacity(TRACK_POINTS)),
         });
-        // A busy marker thread skips this frame: the loop never waits for it.
-        let _ = self.tx.try_send(snapshot);
+        // A busy marker thread skips this frame (its track points wait for the next): the
+        // loop never waits for it.
+        if let Err(e) = self.tx.try_send(snapshot) {
+            let s = match e {
+                mpsc::TrySendError::Full(s) | mpsc::TrySendError::Disconnected(s) => s,
+            };
+            self.pending = s.track;
+        }
     }
 }
 
@@ -557,12 +576,12 @@ pub struct Track(VecDeque<V3>);
 impl Scene {
     /// One frame: sea, loads, environment, track (the track grows by this snapshot).
     pub fn frame(&self, s: &Snapshot, track: &mut Track) -> [MarkerArray; 4] {
-        if track.0.len() == TRACK_POINTS {
-            track.0.pop_front();
+        for p in &s.track {
+            if track.0.len() == TRACK_POINTS {
+                track.0.pop_front();
+            }
+            track.0.push_back(*p);
         }
-        track
-            .0
-            .push_back(V3::new(s.state.eta[0], s.state.eta[1], 0.0));
         [
             self.sea(s),
             self.loads(s),
@@ -665,6 +684,7 @@ mod tests {
                 north_m: 3.0,
                 east_m: -4.0,
             }),
+            track: Vec::new(),
         };
         for convention in [FrameConvention::EnuFlu, FrameConvention::NedFrd] {
             let m = &scene(convention).sea(&snap).markers[0];

@@ -1805,21 +1805,22 @@ impl Loop {
         self.shared
             .sim_now_ns
             .store(*tick as i64 * step_ns, Ordering::Release);
-        if (*tick).is_multiple_of(self.plan.publish_every) {
-            let stamp = self.stamp(epoch_ns, *tick, step_ns);
-            self.publish_state(stamp, stats);
-            *last_published_stamp = stamp.to_nanos();
-            if let Some(m) = &mut self.markers {
-                m.after_tick(&*self.host, *tick, stamp);
-            }
-        }
-        // Sensor samples of this tick, stamped now, and those whose latency is over.
+        // Sensor samples of this tick, stamped now, and those whose latency is over: sent
+        // before the tick's /clock and state, so that a controller that answers a tick on
+        // its /clock (lockstep) has that tick's samples in hand.
         let stamp = self.stamp(epoch_ns, *tick, step_ns);
         let due = self
             .sensor_delay
             .advance(self.host.sensors().map(|x| x.0), *tick, stamp);
         if !due.is_empty() {
             self.send(OutMsg::Sensors(due));
+        }
+        if (*tick).is_multiple_of(self.plan.publish_every) {
+            self.publish_state(stamp, stats);
+            *last_published_stamp = stamp.to_nanos();
+            if let Some(m) = &mut self.markers {
+                m.after_tick(&*self.host, *tick, stamp);
+            }
         }
     }
 

@@ -69,7 +69,8 @@ def main():
         first, n = True, 0
         while (elapsed := time.monotonic() - t0) < seconds:
             if kind == "flood":
-                while n < int(elapsed * rate) + 100:
+                target = min(int(elapsed * rate) + 100, n + 100)  # no unbounded catch-up
+                while n < target:
                     ddspy_write(cmd._ref, kinds[n % 5])
                     n += 1
             for d in diag.take(N=100):

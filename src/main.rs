@@ -11,6 +11,8 @@ const USAGE: &str = "\
 usage: vessel-sim [run] [SCENARIO.yaml] [--ros-args ...]   run the ROS 2 node (default scenario if none)
        vessel-sim check SCENARIO.yaml [--ros-args ...]     validate a scenario and print what would run
        vessel-sim batch ...                                headless run to CSV
+       vessel-sim vessel clarke83 --length-m L --beam-m B --draft-m T --block-coefficient Cb [--speed-mps U] [--name N] [--out FILE]
+                                                           a vessel file for a ship from its main dimensions
 ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --params-file FILE
                --log-level LEVEL
 ";
@@ -22,6 +24,13 @@ fn main() {
             Ok(()) => 0,
             Err(e) => {
                 eprintln!("vessel-sim batch: {e}");
+                2
+            }
+        },
+        Some("vessel") => match vessel_sim::io::vessel_file::main(&argv[1..]) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("vessel-sim vessel: {e}");
                 2
             }
         },

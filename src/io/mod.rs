@@ -4,3 +4,4 @@ pub mod batch;
 #[cfg(feature = "ros")]
 pub mod ros;
 pub mod timeline;
+pub mod vessel_file;

@@ -24,6 +24,8 @@ sys.path.insert(0, sys.argv[1])
 OUT = Path(sys.argv[2] if len(sys.argv) > 2 else Path(__file__).parent)
 
 from python_vehicle_simulator.lib.gnc import attitudeEuler, forceLiftDrag  # noqa: E402
+from python_vehicle_simulator.lib.models import clarke83  # noqa: E402
+from python_vehicle_simulator.vehicles.shipClarke83 import shipClarke83  # noqa: E402
 from python_vehicle_simulator.vehicles.remus100 import remus100  # noqa: E402
 from python_vehicle_simulator.vehicles.semisub import semisub  # noqa: E402
 from python_vehicle_simulator.vehicles.torpedo import torpedo  # noqa: E402
@@ -188,7 +190,34 @@ def semisub_refs():
                   f"beta_c = {beta_c} deg")
 
 
+def clarke83_refs():
+    """clarke83(U, L, B, T, Cb, R66, xg = 0, T_surge = L) as shipClarke83 calls it, for two
+    ships; clarke83 adds 0.001 to U, so it is called with U - 0.001. The rudder's load at
+    U (u = U, the rest 0) and delta = 0.1 rad: M (nu_dot(delta) - nu_dot(0)) from two
+    shipClarke83.dynamics() calls with h = 1 s."""
+    out = {"source": f"PythonVehicleSimulator lib/models.py clarke83 and vehicles/shipClarke83.py "
+                     f"commit {PVS_COMMIT}, run unmodified (tests/data/pvs_make_references.py)",
+           "ships": []}
+    for (L, B, T, Cb, U) in [(50.0, 7.0, 5.0, 0.7, 3.0), (120.0, 18.0, 7.0, 0.8, 6.0)]:
+        R66 = 0.27 * L if L > 100 else 0.25 * L
+        M, N = clarke83(U - 0.001, L, B, T, Cb, R66, 0, L)
+        ship = shipClarke83("stepInput", 0, L, B, T, Cb, 0, 0, 1e5)
+        nu = np.array([U, 0, 0, 0, 0, 0], float)
+        d = []
+        for delta in (0.1, 0.0):
+            n1, _ = ship.dynamics(np.zeros(6), nu.copy(), np.array([delta]), np.array([delta]), 1.0)
+            d.append(np.asarray(n1) - nu)
+        M_ur, _ = clarke83(U, L, B, T, Cb, R66, 0, L)
+        dnu = (d[0] - d[1])[[0, 1, 5]]
+        out["ships"].append({"L": L, "B": B, "T": T, "Cb": Cb, "U": U, "R66": R66,
+                             "M": rows(M), "N": rows(N),
+                             "rudder_delta_rad": 0.1,
+                             "tau_rudder_XYN": [float(x) for x in M_ur @ dnu]})
+    (OUT / "clarke83_pvs.json").write_text(json.dumps(out, indent=1) + "\n")
+    print("wrote", OUT / "clarke83_pvs.json")
+
+
 if __name__ == "__main__":
-    which = sys.argv[3:] or ["remus100", "torpedo", "semisub"]
+    which = sys.argv[3:] or ["remus100", "torpedo", "semisub", "clarke83"]
     for kind in which:
-        semisub_refs() if kind == "semisub" else auv(kind)
+        {"semisub": semisub_refs, "clarke83": clarke83_refs}.get(kind, lambda: auv(kind))()

@@ -4,6 +4,7 @@
 //!
 //! OWNER: dynamics core (issue 2).
 
+pub mod clarke83;
 pub mod damping;
 pub mod restoring;
 pub mod rigid_body;

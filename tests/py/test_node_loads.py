@@ -1,7 +1,8 @@
 """The environment's loads over DDS, by content and per stamp: the first-order wave heave
 force follows the published wave elevation with the slope rho g A_wp (A_wp from the vessel
 file's pontoons), `wrench/environment` is wind + waves + drift + current at every stamp, the
-elevation point sits at the odometry position, and the supply vessel's drift pushes it the
+elevation point sits where the step's environment sample read it (the odometry position a
+step before), and the supply vessel's drift pushes it the
 way the waves travel."""
 
 import math
@@ -59,10 +60,16 @@ def test_otter_wave_heave_force_follows_the_elevation_and_loads_add_up(sim):
     by, stamps = _collect(sim, text, NS, 6.0)
     assert len(stamps) >= 800, f"{len(stamps)} stamps on every topic (24 s simulated expected)"
 
-    # The elevation point is the odometry position of the same stamp (ENU), and it moved.
-    xy = np.array([[by["odom"][s].pose.pose.position.x, by["odom"][s].pose.pose.position.y] for s in stamps])
-    pt = np.array([[by["elevation"][s].point.x, by["elevation"][s].point.y] for s in stamps])
-    assert np.array_equal(pt, xy), f"elevation x, y off the odometry by {np.abs(pt - xy).max()} m"
+    # The elevation point is where the step ending at its stamp sampled the environment:
+    # the odometry position (ENU) of the stamp before (every 50 Hz tick is published), and
+    # it moved.
+    step_ns = 20_000_000
+    after = [s for s in stamps if s - step_ns in by["odom"]]
+    assert len(after) >= 0.9 * len(stamps), f"{len(after)} of {len(stamps)} stamps follow a published one"
+    xy = np.array([[by["odom"][s - step_ns].pose.pose.position.x, by["odom"][s - step_ns].pose.pose.position.y]
+                   for s in after])
+    pt = np.array([[by["elevation"][s].point.x, by["elevation"][s].point.y] for s in after])
+    assert np.array_equal(pt, xy), f"elevation x, y off the odometry a step before by {np.abs(pt - xy).max()} m"
     assert np.hypot(*(xy[-1] - xy[0])) > 5.0, "the craft moved"
 
     # Heave: FLU z up, like the elevation. F_z = rho g A_wp zeta in the long-wave limit.

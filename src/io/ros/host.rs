@@ -88,6 +88,12 @@ pub trait SimHost: Send {
     fn wave_surface(&self) -> Option<WaveSurface<'_>> {
         None
     }
+    /// Where (north, east, m) the last environment sample was read: the craft's position
+    /// at the start of the last step.
+    fn sample_position_ned_m(&self) -> [f64; 2] {
+        let eta = &self.state().eta;
+        [eta[0], eta[1]]
+    }
 }
 
 /// The wave field and where and when the last environment sample read it: the elevation

@@ -1045,7 +1045,9 @@ fn serve_from_table<Req, Resp>(
 /// What the loop hands to the publisher thread, in order.
 enum OutMsg {
     Static(Time),
-    State(Time, Box<(State, StepOutput)>),
+    /// The state at the stamp, the step's output, and where (north, east, m) the step's
+    /// environment sample was read.
+    State(Time, Box<(State, StepOutput, [f64; 2])>),
     Diagnostics(DiagnosticArray),
     Parameters(raw::ParameterEvent),
     /// Sensor samples due for delivery at this tick.
@@ -1077,7 +1079,7 @@ impl Outbox {
                 OutMsg::Static(stamp) => self.publish_static(stamp),
                 OutMsg::State(stamp, b) => {
                     let t = Instant::now();
-                    self.publish_state(stamp, &b.0, &b.1);
+                    self.publish_state(stamp, &b.0, &b.1, b.2);
                     let us = t.elapsed().as_secs_f64() * 1e6;
                     let prev = f64::from_bits(self.max_publish_us.load(Ordering::Relaxed));
                     if us > prev {
@@ -1157,7 +1159,7 @@ impl Outbox {
         let _ = p.publish(TFMessage { transforms });
     }
 
-    fn publish_state(&self, stamp: Time, s: &State, out: &StepOutput) {
+    fn publish_state(&self, stamp: Time, s: &State, out: &StepOutput, sampled_at: [f64; 2]) {
         let f = &self.frame_ids;
         let fr = &self.frames;
         let mut failures = 0u64;
@@ -1267,8 +1269,10 @@ impl Outbox {
             },
             fails,
         );
-        // The sea surface at the craft: x, y its horizontal position, z the elevation
-        // (up in ENU; NED's z points down, so there it is -elevation).
+        // The sea surface where the step's environment sample read it (the craft's
+        // position at the step's start, like the wind, current and wrenches above): x, y
+        // there, z the elevation (up in ENU; NED's z points down, so there it is -elevation).
+        let at = fr.world_vec(&V3::new(sampled_at[0], sampled_at[1], 0.0));
         let z = if fr.convention == FrameConvention::EnuFlu {
             e.wave_elevation_m
         } else {
@@ -1279,8 +1283,8 @@ impl Outbox {
             PointStamped {
                 header: world_h,
                 point: Point {
-                    x: pos.x,
-                    y: pos.y,
+                    x: at.x,
+                    y: at.y,
                     z,
                 },
             },
@@ -1904,9 +1908,11 @@ impl Loop {
     /// Queue tick `stamp`'s state for publication. Real time never waits for the
     /// publisher (a full queue is a lost publication, counted); the other modes wait.
     fn publish_state(&self, stamp: Time, _stats: &mut Stats) {
+        let state = self.host.state().clone();
+        let sampled_at = self.host.sample_position_ned_m();
         let msg = OutMsg::State(
             stamp,
-            Box::new((self.host.state().clone(), self.host.output().clone())),
+            Box::new((state, self.host.output().clone(), sampled_at)),
         );
         self.send(msg);
     }

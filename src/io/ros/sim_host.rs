@@ -52,6 +52,9 @@ impl ScenarioHost {
         let environment = scenario.environment.clone();
         let mut sensors = scenario.build_sensor_suite();
         sensors.sample_state(sim.state(), &Default::default());
+        let s = sim.state();
+        // Before the first step: where the craft starts.
+        let sample_at = [s.time_s, s.eta[0], s.eta[1]];
         Ok(Self {
             sensors,
             effective: scenario_commands.clone(),
@@ -64,7 +67,7 @@ impl ScenarioHost {
             overrides: Vec::new(),
             generation: 0,
             timeline_origin_s: 0.0,
-            sample_at: [0.0; 3],
+            sample_at,
         })
     }
 
@@ -289,6 +292,10 @@ impl SimHost for ScenarioHost {
 
     fn vessel_config(&self) -> Option<&crate::config::vessel::VesselConfig> {
         Some(&self.scenario.vessel.config)
+    }
+
+    fn sample_position_ned_m(&self) -> [f64; 2] {
+        [self.sample_at[1], self.sample_at[2]]
     }
 
     fn wave_surface(&self) -> Option<WaveSurface<'_>> {

@@ -290,18 +290,19 @@ impl Scene {
         let d = 2.0 * half / n as f64;
         let up = self.up();
         // Vertex (i, j): north0 + (i - n/2) d, east0 + (j - n/2) d.
+        let offset = |i: usize| (i as f64 - (n / 2) as f64) * d;
+        let zeta = match &s.sea {
+            Some(sea) => sea_grid(sea, n, d),
+            None => vec![0.0; (n + 1) * (n + 1)],
+        };
         let mut grid = Vec::with_capacity((n + 1) * (n + 1));
         for i in 0..=n {
             for j in 0..=n {
-                let north = north0 + (i as f64 - (n / 2) as f64) * d;
-                let east = east0 + (j as f64 - (n / 2) as f64) * d;
-                let zeta = match &s.sea {
-                    Some(sea) => sea.ramp * sea.field.elevation(sea.time_s, north, east),
-                    None => 0.0,
-                };
+                let (north, east) = (north0 + offset(i), east0 + offset(j));
+                let z = zeta[i * (n + 1) + j];
                 let mut p = point(self.frames.world_vec(&V3::new(north, east, 0.0)));
-                p.z = up * zeta;
-                grid.push((p, sea_colour(zeta, sigma)));
+                p.z = up * z;
+                grid.push((p, sea_colour(z, sigma)));
             }
         }
         let mut m = self.marker(s.stamp, &self.ids.world, "sea", 0, TRIANGLE_LIST);
@@ -454,6 +455,49 @@ impl Scene {
     }
 }
 
+/// The elevation (m, up) at the (n + 1)^2 vertices (i, j) of a grid of spacing `d` centred on
+/// the sample point, row i north, column j east: zeta = ramp sum_k A_k cos(theta_k), theta_k
+/// as `WaveField::elevation` forms it. Separated per axis, e^{i theta} = e^{i theta_k(centre)}
+/// e^{-i kn dN} e^{-i ke dE}: 2 (n + 1) K sine-cosine pairs and (n + 1)^2 K multiply-adds
+/// instead of (n + 1)^2 K cosines (the default sea: 500 components, 625 vertices).
+fn sea_grid(sea: &Sea, n: usize, d: f64) -> Vec<f64> {
+    let comps = sea.field.components();
+    let k = comps.len();
+    let offset = |i: usize| (i as f64 - (n / 2) as f64) * d;
+    // Per component: A e^{i theta} at the centre, and the per-vertex factors along N and E.
+    let mut centre = Vec::with_capacity(k);
+    let mut along_n = vec![(0.0, 0.0); (n + 1) * k];
+    let mut along_e = vec![(0.0, 0.0); (n + 1) * k];
+    for (c_i, c) in comps.iter().enumerate() {
+        let (sin_chi, cos_chi) = c.direction_to_rad.sin_cos();
+        let (kn, ke) = (c.wavenumber_rad_m * cos_chi, c.wavenumber_rad_m * sin_chi);
+        let theta = c.omega_rad_s * sea.time_s - (kn * sea.north_m + ke * sea.east_m) + c.phase_rad;
+        let (s, co) = theta.sin_cos();
+        centre.push((c.amplitude_m * co, c.amplitude_m * s));
+        for i in 0..=n {
+            let (s, co) = (-kn * offset(i)).sin_cos();
+            along_n[i * k + c_i] = (co, s);
+            let (s, co) = (-ke * offset(i)).sin_cos();
+            along_e[i * k + c_i] = (co, s);
+        }
+    }
+    let mut row = vec![(0.0, 0.0); k];
+    let mut out = Vec::with_capacity((n + 1) * (n + 1));
+    for i in 0..=n {
+        for (c_i, r) in row.iter_mut().enumerate() {
+            let (a, b) = centre[c_i];
+            let (x, y) = along_n[i * k + c_i];
+            *r = (a * x - b * y, a * y + b * x);
+        }
+        for j in 0..=n {
+            let e = &along_e[j * k..(j + 1) * k];
+            let z: f64 = row.iter().zip(e).map(|(r, e)| r.0 * e.0 - r.1 * e.1).sum();
+            out.push(sea.ramp * z);
+        }
+    }
+    out
+}
+
 fn point(v: Vector3) -> Point {
     Point {
         x: v.x,
@@ -507,7 +551,7 @@ impl MarkerFeed {
                 every_ticks: every_ticks.max(1),
                 min_wall_interval: Duration::from_secs_f64(1.0 / max_wall_rate_hz),
                 last_wall: None,
-                pending: Vec::with_capacity(TRACK_POINTS),
+                pending: Vec::with_capacity(16),
             },
             rx,
         )
@@ -542,7 +586,7 @@ impl MarkerFeed {
                 north_m: w.north_m,
                 east_m: w.east_m,
             }),
-            track: std::mem::replace(&mut self.pending, Vec::with_capacity(TRACK_POINTS)),
+            track: std::mem::replace(&mut self.pending, Vec::with_capacity(16)),
         });
         // A busy marker thread skips this frame (its track points wait for the next): the
         // loop never waits for it.
@@ -698,6 +742,40 @@ mod tests {
                 let zeta =
                     0.5 * a * (w * 12.5 - k * (north * chi.cos() + east * chi.sin()) + eps).cos();
                 assert!((up - zeta).abs() < 1e-12, "{up} vs {zeta}");
+            }
+        }
+    }
+
+    #[test]
+    fn sea_grid_equals_the_field_summed_at_each_vertex() {
+        // A spread sea of 60 components: the separated sum is the direct one at every vertex.
+        let comps: Vec<WaveComponent> = (0..60)
+            .map(|i| {
+                let w = 0.3 + 0.05 * i as f64;
+                WaveComponent {
+                    omega_rad_s: w,
+                    amplitude_m: 0.02 + 0.01 * (i % 7) as f64,
+                    direction_to_rad: 0.1 * i as f64,
+                    wavenumber_rad_m: w * w / 9.81,
+                    phase_rad: 1.3 * i as f64,
+                }
+            })
+            .collect();
+        let sea = Sea {
+            field: WaveField::from_components(comps),
+            ramp: 0.8,
+            time_s: 3601.25,
+            north_m: 120.0,
+            east_m: -45.0,
+        };
+        let (n, d) = (SEA_CELLS, 3.5);
+        let grid = sea_grid(&sea, n, d);
+        for i in 0..=n {
+            for j in 0..=n {
+                let north = sea.north_m + (i as f64 - (n / 2) as f64) * d;
+                let east = sea.east_m + (j as f64 - (n / 2) as f64) * d;
+                let direct = sea.ramp * sea.field.elevation(sea.time_s, north, east);
+                assert!((grid[i * (n + 1) + j] - direct).abs() < 1e-11, "{i} {j}");
             }
         }
     }

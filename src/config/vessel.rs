@@ -92,6 +92,7 @@ pub const CATALOGUE: &[(&str, &str)] = &[
     ),
     ("torpedo", include_str!("../../config/vessels/torpedo.yaml")),
     ("semisub", include_str!("../../config/vessels/semisub.yaml")),
+    ("wamv", include_str!("../../config/vessels/wamv.yaml")),
 ];
 
 /// The folder the catalogue was embedded from (base for relative paths in it).

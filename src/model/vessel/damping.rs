@@ -146,7 +146,13 @@ impl HullLiftDrag {
         let alpha = w.atan2(u);
         let cl = self.cl_alpha_per_rad * alpha;
         let (lift, drag) = (q * cl, q * (self.cd_0 + cl * cl * self.induced_drag_factor));
-        let (s, c) = alpha.sin_cos();
+        // sin and cos of alpha from the flow itself (cheaper than sin_cos).
+        let uw = (u * u + w * w).sqrt();
+        let (s, c) = if uw > 0.0 {
+            (w / uw, u / uw)
+        } else {
+            (0.0, 1.0)
+        };
         Vector6::new(
             -c * drag + s * lift,
             0.0,

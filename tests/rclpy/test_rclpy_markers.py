@@ -120,3 +120,25 @@ def test_markers_frames_sizes_and_content(sim, ros):
     # The track grows frame by frame.
     lengths = [len(m.markers[0].points) for m in got["track"]]
     assert lengths == sorted(lengths) and lengths[-1] > lengths[0]
+
+
+def test_two_vessels_markers_do_not_collide(sim, ros):
+    """Two simulators on one domain (namespaces /otter and /otter2): their marker namespaces
+    and frames differ but for the shared world frame, so one rviz2 display shows both."""
+    a = sim(SCENARIO)
+    sim(SCENARIO.replace("namespace: /otter,", "namespace: /otter2,"), domain=a.domain)
+    peer = ros(a.domain, name="fleet_view")
+    got = {ns: {t: peer.collector(MarkerArray, f"{ns}/markers/{t}", 10) for t in ("sea", "loads", "environment", "track")}
+           for ns in ("/otter", "/otter2")}
+    peer.spin_until(lambda: all(len(v) >= 2 for g in got.values() for v in g.values()), timeout=20.0,
+                    what="markers of both vessels")
+    seen = {}
+    for ns, topics in got.items():
+        markers = [m for msgs in topics.values() for arr in msgs for m in arr.markers]
+        seen[ns] = ({(m.ns, m.id) for m in markers}, {m.header.frame_id for m in markers})
+        prefix = ns.strip("/") + "/"
+        assert all(m.ns.startswith(prefix) for m in markers), {m.ns for m in markers}
+    (ids_a, frames_a), (ids_b, frames_b) = seen["/otter"], seen["/otter2"]
+    assert not ids_a & ids_b
+    assert frames_a & frames_b == {"world"}
+    assert "otter2/base_link" in frames_b and "otter2/thruster_port" in frames_b

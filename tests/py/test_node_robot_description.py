@@ -135,3 +135,22 @@ def test_remus_urdf_fins_and_ned_frames(sim):
     names = {l.name for l in robot.links}
     assert {f"boat/{s['name']}_frd" for s in v["sensors"]} <= names
     check_against_tf(robot, statics, dynamic, "world_ned")
+
+
+def test_supply_box_hull_and_turned_thrusters(sim):
+    """The supply vessel: a box hull from the cross-flow strip (L x B x 2 T on the waterline), and
+    tunnel thrusters pushing along y, whose joints turn x onto their thrust as /tf_static does."""
+    robot, statics, dynamic = start(sim, "supply")
+    v = vessel_file("supply")
+    (hull,) = robot.link_map["boat/base_link"].visuals
+    cf = v["damping"]["cross_flow"]
+    assert np.allclose(hull.geometry.size, [cf["length_m"], cf["beam_m"], 2 * cf["draft_m"]], atol=1e-12)
+    joints = {j.child: j for j in robot.joints}
+    for t in v["thrusters"]:
+        j = joints[f"boat/thruster_{t['name']}"]
+        q = quat_from_rpy(*j.origin.rpy)
+        x, y, z, w = q
+        # The joint frame's x axis in the (FLU) body: the first column of R(q).
+        axis = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
+        assert np.abs(axis - flu(t["direction"])).max() < 1e-9, (t["name"], axis)
+    check_against_tf(robot, statics, dynamic, "world")

@@ -90,6 +90,10 @@ pub const CATALOGUE: &[(&str, &str)] = &[
         "remus100",
         include_str!("../../config/vessels/remus100.yaml"),
     ),
+    (
+        "remus100_consistent",
+        include_str!("../../config/vessels/remus100_consistent.yaml"),
+    ),
     ("torpedo", include_str!("../../config/vessels/torpedo.yaml")),
     ("semisub", include_str!("../../config/vessels/semisub.yaml")),
     ("wamv", include_str!("../../config/vessels/wamv.yaml")),

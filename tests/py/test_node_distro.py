@@ -46,8 +46,14 @@ class _ParticipantEntitiesInfo(IdlStruct, typename="rmw_dds_common::msg::dds_::P
     gid: _Gid = field(default_factory=_Gid)
 
 
-def _discovery_info(peer, timeout=10.0):
-    reader = DataReader(peer.dp, Topic(peer.dp, "ros_discovery_info", _ParticipantEntitiesInfo), qos=DISCOVERY_QOS)
+def _discovery_reader(peer):
+    return DataReader(peer.dp, Topic(peer.dp, "ros_discovery_info", _ParticipantEntitiesInfo), qos=DISCOVERY_QOS)
+
+
+def _discovery_info(reader, timeout=10.0):
+    """The raw samples taken from `reader` since the last call, in the order the writer sent
+    them (one reader throughout: a new transient-local reader may be handed the writer's
+    older samples first, and a poll that returned then would see a stale entity list)."""
     mask = SampleState.Any | ViewState.Any | InstanceState.Any
     deadline = time.monotonic() + timeout
     while True:
@@ -73,9 +79,10 @@ def test_discovery_info_has_the_gids_of_the_distribution_built_for(sim):
     # The node announces its entities as it creates them: wait for the full set (the 20
     # writers and 8 readers of the Otter's topics and services, and more).
     raws = []
+    reader = _discovery_reader(p)
     deadline = time.monotonic() + 15
     while True:
-        raws += _discovery_info(p)
+        raws += _discovery_info(reader)
         last = _decodes_consistently(get_typestore(STORES[DISTRO]), raws[-1])
         info = last and {(x.node_namespace, x.node_name): x for x in last.node_entities_info_seq}.get(("/otter", "vessel_sim"))
         if info and len(info.writer_gid_seq) >= 20 and len(info.reader_gid_seq) >= 8:

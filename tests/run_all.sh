@@ -12,6 +12,10 @@ if ! command -v ip >/dev/null 2>&1; then
   apt-get update -qq && apt-get install -y -qq iproute2
 fi
 
+# Each phase's start, with the time since the script began, so that a log shows where the
+# minutes go.
+phase() { echo "== run_all.sh at $((SECONDS / 60)) min $((SECONDS % 60)) s: $*"; }
+
 venv="${VESSEL_SIM_VENV:-$repo/.venv}"
 rclpy_distros="${VESSEL_SIM_RCLPY_DISTROS:-jazzy kilted}"
 # The Python installs wait on downloads, the builds on the CPU: they run side by side, and no
@@ -30,11 +34,14 @@ install_log="$(mktemp)"
 ) >"$install_log" 2>&1 &
 install_pid=$!
 
+phase "release build"
 cargo build --release --locked
+phase "test build"
 cargo test --release --locked --no-run
 # The Humble build (24-byte GIDs), tested below. In the same target dir, so that only
 # ros2-client and this crate are compiled again; its binary is kept as target/humble/vessel-sim
 # and the default (Jazzy) build is put back in place (fresh: nothing is compiled).
+phase "Humble build"
 cargo build --release --locked --no-default-features --features ros,humble
 mkdir -p target/humble
 cp target/release/vessel-sim target/humble/vessel-sim
@@ -42,7 +49,9 @@ cargo build --release --locked
 # The fuzz targets (cargo-fuzz, no sanitizer, 16 codegen units: a quicker build), smoke-run at
 # the end.
 export FUZZ_CODEGEN_UNITS=16
+phase "fuzz build"
 bash fuzz/run.sh --build-only
+phase "waiting for the Python installs"
 if ! wait "$install_pid"; then
   cat "$install_log" >&2
   echo "run_all.sh: installing the Python peers failed" >&2
@@ -50,6 +59,7 @@ if ! wait "$install_pid"; then
 fi
 rm -f "$install_log"
 
+phase "Rust tests"
 cargo test --release --locked
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -59,12 +69,15 @@ fi
 # Everything DDS runs in a namespace that has only loopback (tests/netns.sh): nothing reaches
 # a real network. Every phase runs; the script fails at the end if any failed.
 rc=0
+phase "tests/py"
 bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider tests/py "$@" || rc=1
 # The rclpy tests of every distribution, side by side.
+phase "tests/rclpy: $rclpy_distros"
 bash tests/netns.sh bash tests/rclpy/run.sh $rclpy_distros || rc=1
 
 # The Humble binary built above: a subset of the DDS tests against it, which also checks that
 # the GIDs on the wire are Humble's (test_node_distro.py).
+phase "Humble subset"
 VESSEL_SIM_BIN="$repo/target/humble/vessel-sim" VESSEL_SIM_DISTRO=humble bash tests/netns.sh \
   "$venv/bin/python" -m pytest -q -p no:cacheprovider tests/py/test_node_distro.py tests/py/test_node_raw_cdr.py \
   tests/py/test_node_topics.py tests/py/test_node_services.py tests/py/test_node_params.py tests/py/test_node_loads.py \
@@ -73,6 +86,9 @@ VESSEL_SIM_BIN="$repo/target/humble/vessel-sim" VESSEL_SIM_DISTRO=humble bash te
 # Hardening: a short soak (one simulated hour in as_fast_as_possible with every topic
 # subscribed: RSS flat within 2 MB, last /clock = ticks x step, no overrun), then a bounded
 # smoke run of each fuzz target (12 s each).
+phase "soak"
 bash tests/netns.sh "$venv/bin/python" tests/bench/soak.py 1 --check || rc=1
+phase "fuzz smoke"
 bash fuzz/run.sh 12 || rc=1
+phase "done, exit $rc"
 exit $rc

@@ -98,6 +98,8 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
         if cls is None:
             skipped.add(type_name.split("/")[0])
             continue
+        if topic in MARKERS:
+            continue  # decoded in test_rclpy_markers; their 140 kB sea frames would hold up this executor
         if topic in LATCHED:
             qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
             got[(topic, "transient_local")] = peer.collector(cls, topic, qos)

@@ -201,9 +201,9 @@ def check_remus(loop, rate_hz=20.0):
     settled = t >= loop.ex.settled_s
     rms_head = math.sqrt(np.mean(err[settled] ** 2))
     rms_depth = math.sqrt(np.mean((depth[settled] - 15.0) ** 2))
-    # Lockstep is deterministic (one seed, one trajectory): the bounds sit just above what is
-    # reached (< 1e-4 deg, 0.0176 m, 0.5 m), with room for a changed environment draw and for
-    # real time's command latency.
+    # The bounds of the cyclonedds loop this test replaced (reached then: 3.8e-5 deg, 0.0171 m,
+    # 0.52 m; now, with the hull's lift: 3.3e-5 deg, < 1e-4 m, 0.59 m), with room for a
+    # changed environment draw and for real time's command latency.
     assert rms_head < 1e-3, f"RMS heading error {rms_head:.2e} deg"
     assert rms_depth < 0.025, f"RMS depth error {rms_depth:.4f} m"
     overshoot = depth.max() - 15.0

@@ -79,8 +79,8 @@ def test_markers_frames_sizes_and_content(sim, ros):
         assert len(at_centre) == 6, "the centre vertex belongs to six triangles"
         e = el[stamp].point
         assert np.abs(at_centre[:, 2] - e.z).max() < 1e-9, (at_centre[0], e)
-        # Read at the step's start: within one step's travel of the published position.
-        assert np.hypot(centre[0] - e.x, centre[1] - e.y) < 0.05
+        # Both where the step's environment sample read the sea (the craft at the step's start).
+        assert np.hypot(centre[0] - e.x, centre[1] - e.y) < 1e-9, (centre, e)
         # Lighter colours are higher water.
         order = np.argsort(pts[:, 2])
         reds = np.array([sea.colors[i].r for i in order])

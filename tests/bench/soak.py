@@ -75,13 +75,16 @@ def soak(sim_hours, qos):
         if name == "/clock" and got:
             last_clock_ns = max(last_clock_ns, max(stamp_ns(c.clock) for c in got))
     summary = summary_of(node)
-    # After the first minute (wall), or the first tenth of a shorter run but at least 10 s:
-    # RustDDS's reliable writers keep every sample, acknowledged or not, until their cache
-    # cleaning every 6 s, so with a reliable subscriber RSS grows for the first 6 s to
-    # about 6 s of samples written, and stays there.
-    settle = min(60.0, max(10.0, 0.1 * (samples[-1][0] if samples else 0.0)))
+    # After the first minute (wall), or the first tenth of a shorter run; with a reliable
+    # subscriber at least 10 s: RustDDS's reliable writers keep every sample, acknowledged or
+    # not, until their cache cleaning every 6 s, so RSS grows for the first 6 s to about 6 s
+    # of samples written, and stays there.
+    settle = min(60.0, 0.1 * (samples[-1][0] if samples else 0.0))
+    if qos is ROS_DEFAULT_QOS:
+        settle = max(settle, 10.0)
     after = [s for s in samples if s[0] >= settle]
-    base = after[0][2] if after else float("nan")
+    assert len(after) >= 3, f"{len(after)} RSS samples after {settle:.1f} s: run longer"
+    base = after[0][2]
     result = {
         "sim_hours": sim_hours,
         "subscriber": "reliable, keep-last 10" if qos is ROS_DEFAULT_QOS else "best effort, keep-last 5",

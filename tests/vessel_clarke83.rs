@@ -7,6 +7,8 @@ mod dynamics_support;
 
 use std::path::Path;
 
+use vessel_sim::config::scenario::Scenario;
+use vessel_sim::config::sensors::SensorConfig;
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::vessel::clarke83::{clarke83, yaw_radius_of_gyration_m, MainDimensions};
 use vessel_sim::model::{Matrix3, Vector6};
@@ -128,6 +130,43 @@ fn clarke83_vessel_file_equals_pvs_in_surge_sway_yaw() {
         let thrust = th.thrust_n(n_design);
         let drag = v.damping.linear[(0, 0)] * u;
         assert!((thrust - drag).abs() < 1e-9 * drag, "{thrust} vs {drag}");
+
+        // Its sensor suite: a scenario on the file builds it (rates, noise, the dual-antenna
+        // baseline all validated), every sensor inside the hull's plan and above the water,
+        // the baseline the vector from the forward antenna to the aft one.
+        let text = format!("simulation: {{rate_hz: 10}}\nvessel: {}\n", out.display());
+        let scenario = Scenario::from_yaml_str(&text, "ship.yaml", &dir).unwrap();
+        let mut sim = scenario.build_simulator().unwrap();
+        let mut suite = scenario.build_sensor_suite();
+        let names: Vec<&str> = suite.sensors().iter().map(|x| x.name()).collect();
+        assert_eq!(names, ["gnss_fwd", "gnss_aft", "imu", "anemometer"]);
+        let cfg: Vec<SensorConfig> = loaded
+            .config
+            .sensors
+            .iter()
+            .map(|y| serde_yaml::from_value(y.clone()).unwrap())
+            .collect();
+        for c in &cfg {
+            let [x, y, z] = c.position_m;
+            assert!(
+                x.abs() <= 0.5 * d.length_m && y.abs() <= 0.5 * d.beam_m && z < 0.0,
+                "{} at {:?}",
+                c.name,
+                c.position_m
+            );
+        }
+        let fwd = cfg.iter().find(|c| c.name == "gnss_fwd").unwrap();
+        let aft = cfg.iter().find(|c| c.name == "gnss_aft").unwrap();
+        let baseline = fwd.dual_antenna.as_ref().unwrap().baseline_m;
+        for (i, b) in baseline.iter().enumerate() {
+            assert_eq!(*b, aft.position_m[i] - fwd.position_m[i]);
+        }
+        let c = scenario.initial_commands();
+        for _ in 0..20 {
+            sim.step(&c).unwrap();
+            suite.sample_state(sim.state(), &sim.last_output().environment);
+        }
+        assert!(suite.sensors().iter().all(|x| x.latest().is_some()));
     }
     std::fs::remove_dir_all(&dir).ok();
 }

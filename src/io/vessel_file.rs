@@ -262,7 +262,67 @@ pub fn clarke83_vessel_yaml(
     let _ = writeln!(w, "  # Linear in delta (PVS: sin 2 delta); induced drag against x (PVS's surge term adds thrust instead).");
     let _ = writeln!(w, "  - name: rudder\n    position_m: [{x_rudder:?}, 0.0, {:?}]\n    span_axis: [0.0, 0.0, 1.0]\n    lift_direction: [0.0, -1.0, 0.0]", 0.5 * t);
     let _ = writeln!(w, "    area_m2: {:?}\n    lift_slope_per_rad: {c_n:?}\n    max_angle_deg: 30\n    time_constant_s: 1.0", (1.0 + a_h) * a_r);
+    write_sensor_suite(w, l, t);
     Ok(y)
+}
+
+/// A merchant ship's suite, as the supply vessel's in the catalogue (figures from the same
+/// data sheets): two GNSS antennas a half length apart on the superstructure (the forward one
+/// a moving base giving the baseline's heading), an AHRS on deck amidships and an anemometer
+/// on the mast. Where they sit is an ESTIMATE from L and T (deck T/2 above the waterline,
+/// antennas 0.05 L and the mast top 0.1 L above the deck).
+fn write_sensor_suite(w: &mut String, l: f64, t: f64) {
+    let deck = -0.5 * t;
+    let antennas = deck - 0.05 * l;
+    let baseline = 0.5 * l;
+    // ZED-F9P moving base: 0.4 deg at a 1 m baseline, scaling with 1 / baseline.
+    let heading_sigma = 0.4_f64.to_radians() / baseline;
+    let gnss = |w: &mut String, name: &str, x: f64| {
+        let _ = writeln!(w, "  - name: {name}\n    type: gnss");
+        let _ = writeln!(w, "    data_sheet: \"u-blox ZED-F9P data sheet: horizontal accuracy 1.0 m CEP with SBAS, velocity 0.05 m/s; as a moving base the baseline's heading, 0.4 deg at 1 m baseline\"");
+        let _ = writeln!(
+            w,
+            "    position_m: [{x:?}, 0.0, {antennas:?}]\n    rate_hz: 5"
+        );
+        let _ = writeln!(w, "    horizontal: {{white_sigma: 0.3, bias_sigma: 0.8, bias_correlation_s: 300.0}}   # m; 1.0 m CEP = 0.85 m per axis");
+        let _ = writeln!(w, "    vertical: {{white_sigma: 0.6, bias_sigma: 1.6, bias_correlation_s: 300.0}}     # m; ESTIMATE: twice the horizontal");
+        let _ = writeln!(w, "    velocity: {{white_sigma: 0.05}}");
+    };
+    let _ = writeln!(w, "\nsensors:");
+    let _ = writeln!(w, "  # Positions are ESTIMATES from L and T: deck T/2 above the waterline, antennas 0.05 L above it,");
+    let _ = writeln!(
+        w,
+        "  # a half length apart; the mast top 0.1 L above the deck."
+    );
+    gnss(w, "gnss_fwd", 0.25 * l);
+    let _ = writeln!(
+        w,
+        "    dual_antenna:\n      baseline_m: [{:?}, 0.0, 0.0]    # to gnss_aft",
+        -baseline
+    );
+    let _ = writeln!(
+        w,
+        "      heading: {{white_sigma: {heading_sigma:?}}}   # rad: 0.4 deg / baseline in m"
+    );
+    gnss(w, "gnss_aft", -0.25 * l);
+    let _ = writeln!(w, "  - name: imu\n    type: imu");
+    let _ = writeln!(w, "    data_sheet: \"Xsens MTi-630 AHRS, MTi 600-series data sheet: gyro noise density 0.007 deg/s/sqrt(Hz), in-run bias stability 8 deg/h; accelerometer noise density 60 ug/sqrt(Hz), in-run bias stability 10 ug; roll/pitch 0.2 deg RMS\"");
+    let _ = writeln!(w, "    position_m: [0.0, 0.0, {deck:?}]\n    rate_hz: 10");
+    let _ = writeln!(w, "    accelerometer: {{noise_density: 5.884e-4, bias_sigma: 9.81e-5, bias_correlation_s: 100.0, range: 98.07}}");
+    let _ = writeln!(w, "    gyro: {{noise_density: 1.2217e-4, bias_sigma: 3.878e-5, bias_correlation_s: 100.0, range: 34.9}}");
+    let _ = writeln!(w, "    orientation: {{white_sigma: 3.49e-3}}");
+    let _ = writeln!(w, "  - name: anemometer\n    type: wind_sensor");
+    let _ = writeln!(w, "    data_sheet: \"Gill WindSonic data sheet: speed accuracy 2 % at 12 m/s, resolution 0.01 m/s, range 0-60 m/s, output 0.25-4 Hz\"");
+    let _ = writeln!(
+        w,
+        "    position_m: [{:?}, 0.0, {:?}]\n    rate_hz: 2",
+        0.3 * l,
+        deck - 0.1 * l
+    );
+    let _ = writeln!(
+        w,
+        "    noise: {{white_sigma: 0.24, resolution: 0.01, range: 60.0}}   # m/s"
+    );
 }
 
 fn write_rows(w: &mut String, rows: &[[f64; 6]; 6]) {

@@ -153,6 +153,9 @@ pub struct Snapshot {
     /// snapshot handed over, this one's last: the track keeps every marker tick even when
     /// frames are skipped (wall-rate limit, a busy marker thread).
     pub track: Vec<V3>,
+    /// The world was reset since the last snapshot handed over: the track starts again
+    /// from `track`.
+    pub restart_track: bool,
 }
 
 /// The scales and names a frame needs, fixed for a run.
@@ -537,6 +540,8 @@ pub struct MarkerFeed {
     last_wall: Option<Instant>,
     /// Track points not yet handed over.
     pending: Vec<V3>,
+    /// A reset not yet handed over.
+    restart_track: bool,
 }
 
 impl MarkerFeed {
@@ -552,9 +557,16 @@ impl MarkerFeed {
                 min_wall_interval: Duration::from_secs_f64(1.0 / max_wall_rate_hz),
                 last_wall: None,
                 pending: Vec::with_capacity(16),
+                restart_track: false,
             },
             rx,
         )
+    }
+
+    /// The world was reset: the track drawn so far ends, the next frame's starts afresh.
+    pub fn reset(&mut self) {
+        self.pending.clear();
+        self.restart_track = true;
     }
 
     /// After tick `tick` (stamped `stamp`): on a marker tick, copy what the frame needs.
@@ -587,6 +599,7 @@ impl MarkerFeed {
                 east_m: w.east_m,
             }),
             track: std::mem::replace(&mut self.pending, Vec::with_capacity(16)),
+            restart_track: std::mem::take(&mut self.restart_track),
         });
         // A busy marker thread skips this frame (its track points wait for the next): the
         // loop never waits for it.
@@ -595,6 +608,7 @@ impl MarkerFeed {
                 mpsc::TrySendError::Full(s) | mpsc::TrySendError::Disconnected(s) => s,
             };
             self.pending = s.track;
+            self.restart_track |= s.restart_track;
         }
     }
 }
@@ -620,6 +634,9 @@ pub struct Track(VecDeque<V3>);
 impl Scene {
     /// One frame: sea, loads, environment, track (the track grows by this snapshot).
     pub fn frame(&self, s: &Snapshot, track: &mut Track) -> [MarkerArray; 4] {
+        if s.restart_track {
+            track.0.clear();
+        }
         for p in &s.track {
             if track.0.len() == TRACK_POINTS {
                 track.0.pop_front();
@@ -703,6 +720,28 @@ mod tests {
     }
 
     #[test]
+    fn a_reset_starts_the_track_afresh() {
+        let scene = scene(FrameConvention::NedFrd);
+        let snap = |points: &[(f64, f64)], restart_track| Snapshot {
+            stamp: Time::default(),
+            state: State::new(Vector6::zeros(), Vector6::zeros()),
+            output: StepOutput::default(),
+            sea: None,
+            track: points.iter().map(|&(n, e)| V3::new(n, e, 0.0)).collect(),
+            restart_track,
+        };
+        let strip = |a: &MarkerArray| -> Vec<(f64, f64)> {
+            a.markers[0].points.iter().map(|p| (p.x, p.y)).collect()
+        };
+        let mut track = Track::default();
+        scene.frame(&snap(&[(0.0, 0.0), (1.0, 0.5)], false), &mut track);
+        let [.., before] = scene.frame(&snap(&[(2.0, 1.0)], false), &mut track);
+        assert_eq!(strip(&before), [(0.0, 0.0), (1.0, 0.5), (2.0, 1.0)]);
+        let [.., after] = scene.frame(&snap(&[(0.0, 0.0), (0.1, 0.0)], true), &mut track);
+        assert_eq!(strip(&after), [(0.0, 0.0), (0.1, 0.0)]);
+    }
+
+    #[test]
     fn sea_patch_is_the_regular_wave_written_out() {
         // A regular wave travelling toward 30 deg: zeta = A cos(w t - k (N cos chi + E sin chi) + eps).
         let (a, w, chi, eps) = (0.7, 0.9, 30f64.to_radians(), 0.4);
@@ -729,6 +768,7 @@ mod tests {
                 east_m: -4.0,
             }),
             track: Vec::new(),
+            restart_track: false,
         };
         for convention in [FrameConvention::EnuFlu, FrameConvention::NedFrd] {
             let m = &scene(convention).sea(&snap).markers[0];

@@ -1852,6 +1852,9 @@ impl Loop {
                     g.fin_set.iter_mut().for_each(|s| *s = false);
                     g.last_rx_ns = None;
                     drop(g);
+                    if let Some(m) = &mut self.markers {
+                        m.reset();
+                    }
                     self.sync_params(true); // the timeline's environment changes are undone
                 }
                 let _ = reply.send(r);

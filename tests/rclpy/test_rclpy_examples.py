@@ -6,6 +6,7 @@ transport), in both modes; the REMUS loop is tested here only. An observer node 
 controller's commands and the wind load, and the figures are computed from those messages
 alone (heading and depth from the odometry quaternion and position, REP 103 -> NED here)."""
 
+import dataclasses
 import math
 import re
 import signal
@@ -56,6 +57,7 @@ class Example:
     settled_s: float  # after the first command
     realtime_duration_s: float  # a shorter run in real time: the first command comes ~1-2 s in
     wind: bool = False
+    realtime_settled_s: float = None  # settling in real time, if shorter (default: settled_s)
 
 
 EXAMPLES = {
@@ -67,7 +69,8 @@ EXAMPLES = {
         "supply_dp", "/supply",
         ("-r", "__ns:=/supply", "-p", "north_m:=0.0", "-p", "east_m:=0.0", "-p", "heading_deg:=0.0",
          "-p", "use_sim_time:=true"),
-        WrenchStamped, "cmd_wrench_stamped", settled_s=120.0, realtime_duration_s=170.0, wind=True),
+        WrenchStamped, "cmd_wrench_stamped", settled_s=120.0, realtime_duration_s=110.0, wind=True,
+        realtime_settled_s=60.0),
     "remus_autopilot": Example(
         "remus_autopilot", "/remus",
         ("-r", "__ns:=/remus", "-p", "depth_m:=15.0", "-p", "heading_deg:=90.0", "-p", "use_sim_time:=true"),
@@ -91,6 +94,8 @@ class Loop:
     def __init__(self, sim, ros, example, ex: Example, mode):
         domain = next_domain()
         values = {} if mode == "lockstep" else {"mode": "realtime", "duration_s": ex.realtime_duration_s}
+        if mode == "realtime" and ex.realtime_settled_s is not None:
+            ex = dataclasses.replace(ex, settled_s=ex.realtime_settled_s)
         self.ex, self.mode = ex, mode
         self.sim = sim(scenario(ex.name, **values), domain=domain)
         self.peer = ros(domain, name="observer")

@@ -33,10 +33,15 @@ install_log="$(mktemp)"
   done
 ) >"$install_log" 2>&1 &
 install_pid=$!
+# cargo-fuzz (pinned) for the fuzz targets, compiled beside the builds where it is missing.
+fuzz_install_log="$(mktemp)"
+(cargo fuzz --version >/dev/null 2>&1 || cargo install -q cargo-fuzz --version 0.13.1 --locked) \
+  >"$fuzz_install_log" 2>&1 &
+fuzz_install_pid=$!
 
-phase "release build"
-cargo build --release --locked
-phase "test build"
+# The release build and the test binaries in one cargo run (the binary too: the Rust tests
+# run it, the DDS tests below use target/release/vessel-sim).
+phase "release and test build"
 cargo test --release --locked --no-run
 # The Humble build (24-byte GIDs), tested below. In the same target dir, so that only
 # ros2-client and this crate are compiled again; its binary is kept as target/humble/vessel-sim
@@ -50,6 +55,12 @@ cargo build --release --locked
 # the end.
 export FUZZ_CODEGEN_UNITS=16
 phase "fuzz build"
+if ! wait "$fuzz_install_pid"; then
+  cat "$fuzz_install_log" >&2
+  echo "run_all.sh: installing cargo-fuzz failed" >&2
+  exit 1
+fi
+rm -f "$fuzz_install_log"
 bash fuzz/run.sh --build-only
 phase "waiting for the Python installs"
 if ! wait "$install_pid"; then
@@ -70,7 +81,7 @@ fi
 # a real network. Every phase runs; the script fails at the end if any failed.
 rc=0
 phase "tests/py"
-bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider tests/py "$@" || rc=1
+bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider --durations=15 tests/py "$@" || rc=1
 # The rclpy tests of every distribution, side by side.
 phase "tests/rclpy: $rclpy_distros"
 bash tests/netns.sh bash tests/rclpy/run.sh $rclpy_distros || rc=1

@@ -17,7 +17,7 @@ pids=()
 logs=()
 for d in "${distros[@]}"; do
   log="$(mktemp "/tmp/vessel-sim-rclpy-$d.XXXXXX")"
-  RMW_IMPLEMENTATION=rmw_fastrtps_cpp "$repo/.venv-$d/bin/python" -m pytest -q -s -p no:cacheprovider \
+  RMW_IMPLEMENTATION=rmw_fastrtps_cpp "$repo/.venv-$d/bin/python" -m pytest -q -s -p no:cacheprovider --durations=8 \
     tests/rclpy "$@" >"$log" 2>&1 &
   pids+=("$!")
   logs+=("$log")

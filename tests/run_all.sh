@@ -39,9 +39,12 @@ fuzz_install_log="$(mktemp)"
   >"$fuzz_install_log" 2>&1 &
 fuzz_install_pid=$!
 
-# The release build and the test binaries in one cargo run (the binary too: the Rust tests
-# run it, the DDS tests below use target/release/vessel-sim).
-phase "release and test build"
+# The release build, then the test binaries. (One `cargo test --no-run` for both costs more:
+# the dev-dependencies unify other features into the shared crates, which the builds without
+# them below then compile again.)
+phase "release build"
+cargo build --release --locked
+phase "test build"
 cargo test --release --locked --no-run
 # The Humble build (24-byte GIDs), tested below. In the same target dir, so that only
 # ros2-client and this crate are compiled again; its binary is kept as target/humble/vessel-sim

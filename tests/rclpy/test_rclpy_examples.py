@@ -139,27 +139,37 @@ def run_loops(sim, ros, example, names, mode, timeout_s):
 
 
 def _series(loop):
-    """Time from the first command (s), and the odometry rows after it, in stamp order."""
+    """Time from the run's start (s), and the odometry rows after it, in stamp order. In
+    lockstep the run starts at tick 0, which the node offers until the controller's first
+    answer (the observer, matched to the node before the controller starts, sees it; it may
+    match the controller's command writer a little later and miss its first commands). In
+    real time it starts at the first command."""
     seen = loop.seen
     assert seen.commands, f"{loop.ex.name}: no command"
-    t0 = min(loop.seen.command_stamps_ns())
+    first_command = min(loop.seen.command_stamps_ns())
     # Lockstep offers tick 0 again until the first answer: one sample per stamp.
     by_stamp = {}
     for o in seen.odom:
         by_stamp.setdefault(stamp_ns(o.header.stamp), o)
+    t0 = min(by_stamp) if loop.mode == "lockstep" else first_command
     odom = [by_stamp[k] for k in sorted(by_stamp) if k >= t0]
-    loop.first_command_s = (t0 - min(by_stamp)) * 1e-9
+    loop.first_command_s = (first_command - min(by_stamp)) * 1e-9
+    loop.t0_ns = t0
     t = np.array([(stamp_ns(o.header.stamp) - t0) * 1e-9 for o in odom])
     return t, odom, t0
 
 
 def _completeness(loop, t, rate_hz):
-    """Every published tick was observed and answered once (lockstep: exactly; real time: all
-    but a few the controller answered after the next tick)."""
+    """Every published tick was observed, and answered once from the first command the
+    observer saw (lockstep: exactly; real time: all but a few the controller answered after
+    the next tick)."""
     n_expected = int(round(t[-1] * rate_hz)) + 1
     stamps = loop.seen.command_stamps_ns()
+    first_s = (min(stamps) - loop.t0_ns) * 1e-9
+    n_answers = int(round((t[-1] - first_s) * rate_hz)) + 1
+    assert first_s < 0.2 * t[-1], f"the first command seen came {first_s:.1f} s into a {t[-1]:.0f} s run"
     assert len(t) >= 0.99 * n_expected, f"observed {len(t)} of {n_expected} ticks"
-    assert len(set(stamps)) >= 0.95 * n_expected, f"{len(set(stamps))} commands for {n_expected} ticks"
+    assert len(set(stamps)) >= 0.95 * n_answers, f"{len(set(stamps))} commands for {n_answers} ticks"
     assert np.all(np.diff(t) > 0)
 
 

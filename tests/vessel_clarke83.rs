@@ -7,6 +7,7 @@ mod dynamics_support;
 
 use std::path::Path;
 
+use dynamics_support::mat3;
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::config::sensors::SensorConfig;
 use vessel_sim::config::vessel::VesselConfig;
@@ -17,10 +18,6 @@ fn ships() -> Vec<serde_json::Value> {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/clarke83_pvs.json");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
     v["ships"].as_array().unwrap().clone()
-}
-
-fn mat3(v: &serde_json::Value) -> Matrix3 {
-    Matrix3::from_fn(|i, j| v[i][j].as_f64().unwrap())
 }
 
 fn dims(s: &serde_json::Value) -> (MainDimensions, f64) {

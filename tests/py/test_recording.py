@@ -146,9 +146,10 @@ def test_every_topic_recorded_and_read_back(bags, storage, distro):
     # while paused) to the last before the exit, every tick, once.
     assert clock == sorted(set(clock)), "/clock increasing"
     # The steps made while paused publish each physics tick (10 ms); once running, every
-    # published tick (20 ms).
+    # published tick (20 ms). After an odd number of steps the first running tick is one
+    # physics step after the last step's, so one more 10 ms gap may follow the steps.
     gaps = [b - a for a, b in zip(clock, clock[1:])]
-    assert all(g in (STEP_NS, TICK_NS) for g in gaps[:steps]) and all(g == TICK_NS for g in gaps[steps:]), \
+    assert all(g in (STEP_NS, TICK_NS) for g in gaps[:steps + 1]) and all(g == TICK_NS for g in gaps[steps + 1:]), \
         f"no tick missing on /clock: {[(i, g) for i, g in enumerate(gaps) if g != TICK_NS][:5]} ({steps} steps)"
     assert clock[-1] - clock[0] >= SIM_S * 1_000_000_000, "30 simulated seconds recorded"
     t_ready = max(_stamps(per_topic[t][0])[0] if t != "/clock" else clock[0] for t in _per_tick(node_topics))

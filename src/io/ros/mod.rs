@@ -15,4 +15,5 @@ pub mod robot_description;
 pub mod rosout;
 pub mod sensors;
 pub mod sim_host;
+pub mod tick_messages;
 pub mod topics;

@@ -26,16 +26,16 @@ use serde::Serialize;
 use super::args::RosArgs;
 use super::commands::{self, parse_label_stamp, Shared};
 use super::diagnostics::{Jitter, Report};
-use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
-use super::host::{FinInfo, SimHost, ThrusterInfo};
+use super::frames::Frames;
+use super::host::SimHost;
 use super::messages::*;
 use super::robot_description::StringMsg;
 use super::sensors::{DelayLine, Endpoint, Pending as SensorPending, SensorInfo};
+use super::tick_messages::{self as tm, TickMessages};
 use super::topics::{ros_default, tf_static, Names};
 use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
 use crate::model::sensors::suite::SensorParameters;
 use crate::model::simulator::{State, StepOutput};
-use crate::model::Vector3 as V3;
 
 /// How the loop paces ticks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -262,7 +262,8 @@ struct Pubs {
     pose: Publisher<PoseStamped>,
     twist: Publisher<TwistStamped>,
     accel: Publisher<AccelStamped>,
-    wrenches: Vec<(&'static str, Publisher<WrenchStamped>)>,
+    /// In `tick_messages::WRENCH_TOPICS` order.
+    wrenches: Vec<Publisher<WrenchStamped>>,
     wind: Publisher<Vector3Stamped>,
     current: Publisher<Vector3Stamped>,
     elevation: Publisher<PointStamped>,
@@ -392,44 +393,23 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
 
     let mut published = Vec::new();
     let pubs = Pubs {
-        clock: publisher(&mut node, &names, "/clock", &qos, &mut published)?,
-        odom: publisher(&mut node, &names, "odom", &qos, &mut published)?,
-        pose: publisher(&mut node, &names, "pose", &qos, &mut published)?,
-        twist: publisher(&mut node, &names, "twist", &qos, &mut published)?,
-        accel: publisher(&mut node, &names, "accel", &qos, &mut published)?,
+        clock: publisher(&mut node, &names, tm::CLOCK, &qos, &mut published)?,
+        odom: publisher(&mut node, &names, tm::ODOM, &qos, &mut published)?,
+        pose: publisher(&mut node, &names, tm::POSE, &qos, &mut published)?,
+        twist: publisher(&mut node, &names, tm::TWIST, &qos, &mut published)?,
+        accel: publisher(&mut node, &names, tm::ACCEL, &qos, &mut published)?,
         wrenches: {
             let mut v = Vec::new();
-            for w in ["wind", "waves", "drift", "current", "thrust", "environment"] {
-                v.push((
-                    w,
-                    publisher(
-                        &mut node,
-                        &names,
-                        &format!("wrench/{w}"),
-                        &qos,
-                        &mut published,
-                    )?,
-                ));
+            for w in tm::WRENCH_TOPICS {
+                v.push(publisher(&mut node, &names, w, &qos, &mut published)?);
             }
             v
         },
-        wind: publisher(&mut node, &names, "environment/wind", &qos, &mut published)?,
-        current: publisher(
-            &mut node,
-            &names,
-            "environment/current",
-            &qos,
-            &mut published,
-        )?,
-        elevation: publisher(
-            &mut node,
-            &names,
-            "environment/wave_elevation",
-            &qos,
-            &mut published,
-        )?,
+        wind: publisher(&mut node, &names, tm::WIND, &qos, &mut published)?,
+        current: publisher(&mut node, &names, tm::CURRENT, &qos, &mut published)?,
+        elevation: publisher(&mut node, &names, tm::WAVE_ELEVATION, &qos, &mut published)?,
         tf: if settings.ros.publish_tf {
-            Some(publisher(&mut node, &names, "/tf", &qos, &mut published)?)
+            Some(publisher(&mut node, &names, tm::TF, &qos, &mut published)?)
         } else {
             None
         },
@@ -439,7 +419,7 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
         Some(publisher(
             &mut node,
             &names,
-            "/tf_static",
+            tm::TF_STATIC,
             &tf_static(),
             &mut published,
         )?)
@@ -732,14 +712,22 @@ pub fn run(host: Box<dyn SimHost>, settings: NodeSettings) -> Result<(), String>
     let failures = Arc::new(AtomicU64::new(0));
     let max_publish_us = Arc::new(AtomicU64::new(0));
     let (out_tx, out_rx) = mpsc::sync_channel::<OutMsg>(256);
+    let messages = TickMessages::new(
+        frames,
+        plan.frames.clone(),
+        thrusters,
+        fins,
+        settings.ros.publish_tf,
+        sensor_infos
+            .iter()
+            .map(|i| (i.frame_id.clone(), i.mounting))
+            .collect(),
+    );
     let outbox = Outbox {
         pubs,
         parameter_events,
         tf_static: tf_static_pub,
-        frames,
-        frame_ids: plan.frames.clone(),
-        thrusters,
-        fins,
+        messages,
         sensors: sensor_infos,
         failures: failures.clone(),
         max_publish_us: max_publish_us.clone(),
@@ -1060,10 +1048,7 @@ struct Outbox {
     pubs: Pubs,
     parameter_events: Publisher<raw::ParameterEvent>,
     tf_static: Option<Publisher<TFMessage>>,
-    frames: Frames,
-    frame_ids: FrameIds,
-    thrusters: Vec<ThrusterInfo>,
-    fins: Vec<FinInfo>,
+    messages: TickMessages,
     sensors: Vec<SensorInfo>,
     failures: Arc<AtomicU64>,
     /// Longest publication of one tick, us (as f64 bits).
@@ -1099,8 +1084,8 @@ impl Outbox {
                             fails += super::sensors::publish(
                                 info,
                                 p,
-                                &self.frames,
-                                &self.frame_ids.world,
+                                &self.messages.frames,
+                                &self.messages.ids.world,
                             );
                         }
                     }
@@ -1112,249 +1097,29 @@ impl Outbox {
     }
 
     fn publish_static(&self, stamp: Time) {
-        let Some(p) = &self.tf_static else { return };
-        let f = &self.frame_ids;
-        let enu = self.frames.convention == FrameConvention::EnuFlu;
-        let header = |frame: &str| Header {
-            stamp,
-            frame_id: frame.to_string(),
-        };
-        let mut transforms = vec![
-            TransformStamped {
-                header: header(&f.world),
-                child_frame_id: f.world_companion.clone(),
-                // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_enu_from_ned()),
-                },
-            },
-            TransformStamped {
-                header: header(&f.body),
-                child_frame_id: f.body_companion.clone(),
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_frd_from_flu()),
-                },
-            },
-        ];
-        // Azimuth thrusters turn: their frames go on /tf with each state instead.
-        for t in self.thrusters.iter().filter(|t| !t.azimuth) {
-            let suffix = if enu { "" } else { "_frd" };
-            transforms.push(TransformStamped {
-                header: header(&f.body),
-                child_frame_id: format!("{}thruster_{}{}", f.prefix, t.name, suffix),
-                transform: Transform {
-                    translation: self.frames.body_vec(&t.position_frd_m),
-                    rotation: self.frames.thruster_rotation(&t.direction_frd),
-                },
-            });
+        if let (Some(p), Some(m)) = (&self.tf_static, self.messages.static_tf(stamp)) {
+            let _ = p.publish(m);
         }
-        transforms.extend(super::sensors::static_transforms(
-            &self.sensors,
-            &self.frames,
-            &f.body,
-            stamp,
-        ));
-        let _ = p.publish(TFMessage { transforms });
     }
 
     fn publish_state(&self, stamp: Time, s: &State, out: &StepOutput, sampled_at: [f64; 2]) {
-        let f = &self.frame_ids;
-        let fr = &self.frames;
+        let m = self.messages.state(stamp, s, out, sampled_at);
+        let p = &self.pubs;
         let mut failures = 0u64;
         let fails = &mut failures;
-        let world_h = Header {
-            stamp,
-            frame_id: f.world.clone(),
-        };
-        let body_h = Header {
-            stamp,
-            frame_id: f.body.clone(),
-        };
-        let pos = fr.world_vec(&V3::new(s.eta[0], s.eta[1], s.eta[2]));
-        let pose = Pose {
-            position: Point {
-                x: pos.x,
-                y: pos.y,
-                z: pos.z,
-            },
-            orientation: fr.attitude(&s.attitude_wxyz),
-        };
-        let (lin, ang) = fr.body_pair(&s.nu);
-        let twist = Twist {
-            linear: lin,
-            angular: ang,
-        };
-        let (alin, aang) = fr.body_pair(&s.nu_dot);
-
-        publish(&self.pubs.clock, Clock { clock: stamp }, fails);
-        publish(
-            &self.pubs.odom,
-            Odometry {
-                header: world_h.clone(),
-                child_frame_id: f.body.clone(),
-                pose: PoseWithCovariance {
-                    pose,
-                    covariance: Covariance::default(),
-                },
-                twist: TwistWithCovariance {
-                    twist,
-                    covariance: Covariance::default(),
-                },
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.pose,
-            PoseStamped {
-                header: world_h.clone(),
-                pose,
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.twist,
-            TwistStamped {
-                header: body_h.clone(),
-                twist,
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.accel,
-            AccelStamped {
-                header: body_h.clone(),
-                accel: Accel {
-                    linear: alin,
-                    angular: aang,
-                },
-            },
-            fails,
-        );
-        let l = &out.loads;
-        for (name, p) in &self.pubs.wrenches {
-            let six = match *name {
-                "wind" => &l.wind,
-                "waves" => &l.waves,
-                "drift" => &l.drift,
-                "current" => &l.current,
-                "thrust" => &l.thrust,
-                _ => &l.environment,
-            };
-            let (force, torque) = fr.body_pair(six);
-            publish(
-                p,
-                WrenchStamped {
-                    header: body_h.clone(),
-                    wrench: Wrench { force, torque },
-                },
-                fails,
-            );
+        publish(&p.clock, m.clock, fails);
+        publish(&p.odom, m.odom, fails);
+        publish(&p.pose, m.pose, fails);
+        publish(&p.twist, m.twist, fails);
+        publish(&p.accel, m.accel, fails);
+        for (w, msg) in p.wrenches.iter().zip(m.wrenches) {
+            publish(w, msg, fails);
         }
-        let e = &out.environment;
-        publish(
-            &self.pubs.wind,
-            Vector3Stamped {
-                header: world_h.clone(),
-                vector: fr.world_vec(&e.wind_ned_mps),
-            },
-            fails,
-        );
-        publish(
-            &self.pubs.current,
-            Vector3Stamped {
-                header: world_h.clone(),
-                vector: fr.world_vec(&e.current_ned_mps),
-            },
-            fails,
-        );
-        // The sea surface where the step's environment sample read it (the craft's
-        // position at the step's start, like the wind, current and wrenches above): x, y
-        // there, z the elevation (up in ENU; NED's z points down, so there it is -elevation).
-        let at = fr.world_vec(&V3::new(sampled_at[0], sampled_at[1], 0.0));
-        let z = if fr.convention == FrameConvention::EnuFlu {
-            e.wave_elevation_m
-        } else {
-            -e.wave_elevation_m
-        };
-        publish(
-            &self.pubs.elevation,
-            PointStamped {
-                header: world_h,
-                point: Point {
-                    x: at.x,
-                    y: at.y,
-                    z,
-                },
-            },
-            fails,
-        );
-        if let Some(tf) = &self.pubs.tf {
-            let mut transforms = vec![TransformStamped {
-                header: Header {
-                    stamp,
-                    frame_id: f.world.clone(),
-                },
-                child_frame_id: f.body.clone(),
-                transform: Transform {
-                    translation: pos,
-                    rotation: pose.orientation,
-                },
-            }];
-            let enu = fr.convention == FrameConvention::EnuFlu;
-            for (t, st) in self
-                .thrusters
-                .iter()
-                .zip(&s.thrusters)
-                .filter(|(t, _)| t.azimuth)
-            {
-                // The azimuth angle turns about body z (FRD down; FLU up: the sign flips).
-                let a = if enu { -st.angle_rad } else { st.angle_rad };
-                transforms.push(TransformStamped {
-                    header: body_h.clone(),
-                    child_frame_id: format!(
-                        "{}thruster_{}{}",
-                        f.prefix,
-                        t.name,
-                        if enu { "" } else { "_frd" }
-                    ),
-                    transform: Transform {
-                        translation: fr.body_vec(&t.position_frd_m),
-                        rotation: Quaternion {
-                            x: 0.0,
-                            y: 0.0,
-                            z: (a / 2.0).sin(),
-                            w: (a / 2.0).cos(),
-                        },
-                    },
-                });
-            }
-            // Fins turn about their axis by the deflection; the axis is a body vector, so
-            // in FLU it is written in FLU (the same rotation, seen from the other body frame).
-            for (fin, &a) in self.fins.iter().zip(&s.fin_angles_rad) {
-                let axis = fr.body_vec(&fin.turn_axis_frd);
-                let (sin, cos) = (a / 2.0).sin_cos();
-                transforms.push(TransformStamped {
-                    header: body_h.clone(),
-                    child_frame_id: format!(
-                        "{}fin_{}{}",
-                        f.prefix,
-                        fin.name,
-                        if enu { "" } else { "_frd" }
-                    ),
-                    transform: Transform {
-                        translation: fr.body_vec(&fin.position_frd_m),
-                        rotation: Quaternion {
-                            x: axis.x * sin,
-                            y: axis.y * sin,
-                            z: axis.z * sin,
-                            w: cos,
-                        },
-                    },
-                });
-            }
-            publish(tf, TFMessage { transforms }, fails);
+        publish(&p.wind, m.wind, fails);
+        publish(&p.current, m.current, fails);
+        publish(&p.elevation, m.wave_elevation, fails);
+        if let (Some(tf), Some(msg)) = (&p.tf, m.tf) {
+            publish(tf, msg, fails);
         }
         self.failures.fetch_add(failures, Ordering::Relaxed);
     }

@@ -250,17 +250,31 @@ pub fn static_transforms(
     body_frame: &str,
     stamp: Time,
 ) -> Vec<TransformStamped> {
-    sensors
-        .iter()
-        .map(|s| TransformStamped {
+    mount_transforms(
+        sensors.iter().map(|s| (s.frame_id.as_str(), &s.mounting)),
+        frames,
+        body_frame,
+        stamp,
+    )
+}
+
+/// body -> sensor transforms from each sensor's (frame id, mounting).
+pub fn mount_transforms<'a>(
+    mounts: impl Iterator<Item = (&'a str, &'a Mounting)>,
+    frames: &Frames,
+    body_frame: &str,
+    stamp: Time,
+) -> Vec<TransformStamped> {
+    mounts
+        .map(|(frame_id, mounting)| TransformStamped {
             header: Header {
                 stamp,
                 frame_id: body_frame.to_string(),
             },
-            child_frame_id: s.frame_id.clone(),
+            child_frame_id: frame_id.to_string(),
             transform: Transform {
-                translation: frames.body_vec(&s.mounting.position_m),
-                rotation: mounting_rotation(frames, &s.mounting),
+                translation: frames.body_vec(&mounting.position_m),
+                rotation: mounting_rotation(frames, mounting),
             },
         })
         .collect()

@@ -8,9 +8,10 @@ use std::path::PathBuf;
 use vessel_sim::io::ros::{args, launch, node};
 
 const USAGE: &str = "\
-usage: vessel-sim [run] [SCENARIO.yaml] [--ros-args ...]   run the ROS 2 node (default scenario if none)
+usage: vessel-sim [run] [SCENARIO.yaml] [--csv FILE] [--ros-args ...]   run the ROS 2 node (default scenario if none; --csv: the batch columns every tick)
        vessel-sim check SCENARIO.yaml [--ros-args ...]     validate a scenario and print what would run
        vessel-sim batch ...                                headless run to CSV
+       vessel-sim sweep SWEEP.yaml ... | sweep merge ...    Monte Carlo sweeps (open or closed loop) and their summary
        vessel-sim vessel clarke83 --length-m L --beam-m B --draft-m T --block-coefficient Cb [--speed-mps U] [--name N] [--out FILE]
                                                            a vessel file for a ship from its main dimensions
 ROS arguments: -r __ns:=/ns  -r __node:=name  -r from:=to  -p name:=value  --params-file FILE
@@ -24,6 +25,13 @@ fn main() {
             Ok(()) => 0,
             Err(e) => {
                 eprintln!("vessel-sim batch: {e}");
+                2
+            }
+        },
+        Some("sweep") => match vessel_sim::io::sweep::main(&argv[1..]) {
+            Ok(code) => code,
+            Err(e) => {
+                eprintln!("vessel-sim sweep: {e}");
                 2
             }
         },
@@ -46,7 +54,7 @@ fn main() {
 }
 
 fn run_or_check(argv: &[String], check: bool) -> i32 {
-    let (ros_args, rest) = match args::parse(argv) {
+    let (ros_args, mut rest) = match args::parse(argv) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("vessel-sim: {e}\n{USAGE}");
@@ -60,6 +68,14 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
         std::env::set_var("RUST_LOG", "info");
     }
     env_logger_init();
+    // `--csv FILE`: the batch table's columns every tick (closed-loop sweeps).
+    let csv = match vessel_sim::io::sweep::record::take_csv_option(&mut rest) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("vessel-sim: {e}\n{USAGE}");
+            return 2;
+        }
+    };
     if rest.iter().any(|a| a == "-h" || a == "--help") {
         println!("{USAGE}");
         return 0;
@@ -86,7 +102,14 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
         return 0;
     }
     eprintln!("{}", loaded.summary);
-    match node::run(Box::new(loaded.host), loaded.settings) {
+    let host = match vessel_sim::io::sweep::record::host(loaded.host, csv.as_deref()) {
+        Ok(h) => h,
+        Err(e) => {
+            eprintln!("vessel-sim: {e}");
+            return 2;
+        }
+    };
+    match node::run(host, loaded.settings) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("vessel-sim: {e}");

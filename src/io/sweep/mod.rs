@@ -1,0 +1,541 @@
+//! Sweeps: one scenario over the Cartesian product of axes (seeds, any scenario key as a list
+//! or a range) and per-run random draws, as independent deterministic runs on all cores, one
+//! output per run, and a summary table of metrics (one row per run).
+//!
+//! ```text
+//! vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
+//! vessel-sim sweep merge SUMMARY.csv ... [--out FILE]
+//! ```
+//! Open loop, a run is `vessel-sim batch` of the modified scenario (`io::batch::run`, in
+//! process). With `closed_loop:` a run is the node in lockstep (`vessel-sim run`) and the
+//! controller command, on a ROS_DOMAIN_ID of their own, the node writing the batch CSV
+//! columns every tick (`--csv`). Run `id` is the row-major index over the axes (the seeds
+//! last, fastest); its values and random draws depend only on the sweep file and the id, so
+//! `--shard I/N` (the runs with id % N == I - 1) on N machines and `merge` of their summaries
+//! give the table of one machine, and `--run ID` reproduces a row's output bit for bit.
+
+#[cfg(feature = "ros")]
+pub mod closed_loop;
+pub mod expr;
+pub mod metrics;
+#[cfg(feature = "ros")]
+pub mod record;
+pub mod spec;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use metrics::MetricSink;
+use spec::{cell, RunPlan, Sweep};
+
+pub const USAGE: &str = "\
+usage: vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
+       vessel-sim sweep merge SUMMARY.csv ... [--out FILE]";
+
+/// Parsed command line of `vessel-sim sweep SWEEP.yaml ...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepArgs {
+    pub file: PathBuf,
+    pub jobs: Option<usize>,
+    /// (I, N), 1 <= I <= N.
+    pub shard: Option<(usize, usize)>,
+    pub out: Option<PathBuf>,
+    pub runs: Option<Vec<usize>>,
+    pub list: bool,
+    pub quiet: bool,
+}
+
+impl SweepArgs {
+    pub fn parse(args: &[String]) -> Result<SweepArgs, String> {
+        let mut it = args.iter();
+        let mut file = None;
+        let mut a = SweepArgs {
+            file: PathBuf::new(),
+            jobs: None,
+            shard: None,
+            out: None,
+            runs: None,
+            list: false,
+            quiet: false,
+        };
+        while let Some(arg) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .cloned()
+                    .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
+            };
+            match arg.as_str() {
+                "--jobs" | "-j" => {
+                    let v = value("--jobs")?;
+                    a.jobs =
+                        Some(v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
+                            format!("--jobs: expected an integer >= 1, got `{v}`")
+                        })?);
+                }
+                "--shard" => {
+                    let v = value("--shard")?;
+                    let parsed = v
+                        .split_once('/')
+                        .and_then(|(i, n)| Some((i.parse().ok()?, n.parse().ok()?)))
+                        .filter(|&(i, n): &(usize, usize)| i >= 1 && i <= n);
+                    a.shard = Some(parsed.ok_or_else(|| {
+                        format!("--shard: expected I/N with 1 <= I <= N, got `{v}`")
+                    })?);
+                }
+                "--out" | "-o" => a.out = Some(PathBuf::from(value("--out")?)),
+                "--run" => {
+                    let v = value("--run")?;
+                    let ids = v
+                        .split(',')
+                        .map(|s| s.trim().parse::<usize>())
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(|_| format!("--run: expected run ids like 7 or 3,8, got `{v}`"))?;
+                    a.runs.get_or_insert_with(Vec::new).extend(ids);
+                }
+                "--list" => a.list = true,
+                "--quiet" | "-q" => a.quiet = true,
+                "-h" | "--help" => return Err(USAGE.to_string()),
+                s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{USAGE}")),
+                s => {
+                    if file.is_some() {
+                        return Err(format!("unexpected argument `{s}`\n{USAGE}"));
+                    }
+                    file = Some(PathBuf::from(s));
+                }
+            }
+        }
+        a.file = file.ok_or_else(|| format!("missing SWEEP.yaml\n{USAGE}"))?;
+        Ok(a)
+    }
+}
+
+/// How one run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// `ok`, `failed` (the run could not be built, the simulator or the controller failed)
+    /// or `timeout` (closed loop: the run outlived closed_loop.timeout_s).
+    pub status: &'static str,
+    /// One line: why it failed, where its logs are, lockstep timeouts.
+    pub detail: String,
+    /// In the order of the sweep's metrics; NaN when the run failed.
+    pub metrics: Vec<f64>,
+}
+
+impl Outcome {
+    pub fn failed(status: &'static str, detail: String, n: usize) -> Self {
+        Self {
+            status,
+            detail,
+            metrics: vec![f64::NAN; n],
+        }
+    }
+}
+
+/// The file names of run `id` in the output folder: `run-000042.csv` etc.
+pub fn run_file(dir: &Path, id: usize, suffix: &str) -> PathBuf {
+    dir.join(format!("run-{id:06}{suffix}"))
+}
+
+/// Open loop: the batch run of the run's scenario, its CSV to `dir`, its metrics.
+pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
+    let n = sweep.metrics.len();
+    let (text, scenario) = match sweep.scenario_for(plan) {
+        Ok(v) => v,
+        Err(e) => return Outcome::failed("failed", e, n),
+    };
+    let yaml = run_file(dir, plan.id, ".yaml");
+    if let Err(e) = std::fs::write(&yaml, &text) {
+        return Outcome::failed("failed", format!("cannot write {}: {e}", yaml.display()), n);
+    }
+    let duration = scenario.simulation.duration_s.unwrap_or(0.0);
+    let path = run_file(dir, plan.id, ".csv");
+    let file = match std::fs::File::create(&path) {
+        Ok(f) => f,
+        Err(e) => {
+            return Outcome::failed(
+                "failed",
+                format!("cannot create {}: {e}", path.display()),
+                n,
+            )
+        }
+    };
+    let mut sink = MetricSink::new(
+        Some(std::io::BufWriter::with_capacity(1 << 16, file)),
+        sweep.every,
+        &sweep.metrics,
+    );
+    // Every step goes through the metrics; the sink writes every `every`-th.
+    if let Err(e) = crate::io::batch::run(&scenario, duration, 1, &mut sink) {
+        return Outcome::failed("failed", e, n);
+    }
+    match sink.finish() {
+        Ok((metrics, _)) => Outcome {
+            status: "ok",
+            detail: String::new(),
+            metrics,
+        },
+        Err(e) => Outcome::failed("failed", format!("{}: {e}", path.display()), n),
+    }
+}
+
+/// Metrics of a run's CSV file (a closed loop's, written by the node).
+pub fn metrics_of_file(sweep: &Sweep, path: &Path) -> Result<Vec<f64>, String> {
+    let mut file =
+        std::fs::File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut sink: MetricSink<std::io::Sink> = MetricSink::new(None, 1, &sweep.metrics);
+    std::io::copy(&mut file, &mut sink).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (values, _) = sink
+        .finish()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(values)
+}
+
+/// A CSV cell: quoted when it holds a comma, a quote or a line break (as one line).
+pub fn csv_cell(s: &str) -> String {
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s
+    }
+}
+
+/// The summary's header line.
+pub fn summary_header(sweep: &Sweep) -> String {
+    let mut cols = vec!["run".to_string()];
+    cols.extend(sweep.parameter_columns());
+    cols.push("status".into());
+    cols.extend(sweep.metrics.iter().map(|m| m.name.clone()));
+    cols.push("detail".into());
+    cols.iter()
+        .map(|c| csv_cell(c))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// One summary line.
+pub fn summary_row(plan: &RunPlan, o: &Outcome) -> String {
+    let mut cells = vec![plan.id.to_string()];
+    cells.extend(plan.parameters.iter().map(|(_, v)| csv_cell(&cell(v))));
+    cells.push(o.status.to_string());
+    cells.extend(o.metrics.iter().map(|v| v.to_string()));
+    cells.push(csv_cell(&o.detail));
+    cells.join(",")
+}
+
+/// Runs done, runs/s and time left on stderr, at most once a second.
+struct Progress {
+    total: usize,
+    done: usize,
+    failed: usize,
+    start: Instant,
+    last: Option<Instant>,
+    quiet: bool,
+}
+
+impl Progress {
+    fn record(&mut self, ok: bool) {
+        self.done += 1;
+        if !ok {
+            self.failed += 1;
+        }
+        let now = Instant::now();
+        if self.quiet
+            || (self.done < self.total
+                && self
+                    .last
+                    .is_some_and(|l| now - l < std::time::Duration::from_secs(1)))
+        {
+            return;
+        }
+        self.last = Some(now);
+        let elapsed = (now - self.start).as_secs_f64();
+        let rate = self.done as f64 / elapsed.max(1e-9);
+        let left = (self.total - self.done) as f64 / rate;
+        eprintln!(
+            "sweep: {}/{} runs done ({} failed), {:.2} runs/s, {}",
+            self.done,
+            self.total,
+            self.failed,
+            rate,
+            if self.done == self.total {
+                format!("{elapsed:.1} s in all")
+            } else {
+                format!("about {left:.0} s left")
+            }
+        );
+    }
+}
+
+/// Run the sweep's selected runs on `jobs` threads; the summary lines sorted by run id.
+pub fn run_all(
+    sweep: &Sweep,
+    ids: &[usize],
+    jobs: usize,
+    dir: &Path,
+    quiet: bool,
+) -> Vec<(RunPlan, Outcome)> {
+    let jobs = jobs.clamp(1, ids.len().max(1));
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<(RunPlan, Outcome)>>> = Mutex::new(vec![None; ids.len()]);
+    let progress = Mutex::new(Progress {
+        total: ids.len(),
+        done: 0,
+        failed: 0,
+        start: Instant::now(),
+        last: None,
+        quiet,
+    });
+    std::thread::scope(|s| {
+        for worker in 0..jobs {
+            let (next, results, progress) = (&next, &results, &progress);
+            s.spawn(move || loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&id) = ids.get(i) else { break };
+                let plan = sweep.plan(id);
+                let outcome = run_one(sweep, &plan, dir, worker);
+                let ok = outcome.status == "ok";
+                results.lock().unwrap()[i] = Some((plan, outcome));
+                progress.lock().unwrap().record(ok);
+            });
+        }
+    });
+    let mut out: Vec<(RunPlan, Outcome)> = results
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .flatten()
+        .collect();
+    out.sort_by_key(|(p, _)| p.id);
+    out
+}
+
+fn run_one(sweep: &Sweep, plan: &RunPlan, dir: &Path, worker: usize) -> Outcome {
+    match &sweep.closed_loop {
+        None => run_open_loop(sweep, plan, dir),
+        #[cfg(feature = "ros")]
+        Some(cl) => closed_loop::run(
+            sweep,
+            cl,
+            plan,
+            dir,
+            cl.domain_ids[worker % cl.domain_ids.len()],
+        ),
+        #[cfg(not(feature = "ros"))]
+        Some(_) => {
+            let _ = worker;
+            Outcome::failed(
+                "failed",
+                "closed loops need the ros feature".into(),
+                sweep.metrics.len(),
+            )
+        }
+    }
+}
+
+/// The ids a command line selects: `--run` ids (checked), else all, then the shard's.
+pub fn selected_ids(sweep: &Sweep, a: &SweepArgs) -> Result<Vec<usize>, String> {
+    let count = sweep.run_count();
+    let mut ids: Vec<usize> = match &a.runs {
+        Some(runs) => {
+            if let Some(bad) = runs.iter().find(|&&r| r >= count) {
+                return Err(format!("--run {bad}: the sweep has runs 0..={}", count - 1));
+            }
+            let mut r = runs.clone();
+            r.sort_unstable();
+            r.dedup();
+            r
+        }
+        None => (0..count).collect(),
+    };
+    if let Some((i, n)) = a.shard {
+        ids.retain(|id| id % n == i - 1);
+    }
+    Ok(ids)
+}
+
+/// `vessel-sim sweep ...`; Ok(exit code).
+pub fn main(args: &[String]) -> Result<i32, String> {
+    if args.first().map(String::as_str) == Some("merge") {
+        return merge_main(&args[1..]).map(|()| 0);
+    }
+    let a = SweepArgs::parse(args)?;
+    let sweep = Sweep::from_file(&a.file).map_err(|e| e.to_string())?;
+    let ids = selected_ids(&sweep, &a)?;
+    if a.list {
+        let mut out = std::io::stdout().lock();
+        let mut header = vec!["run".to_string()];
+        header.extend(sweep.parameter_columns());
+        writeln!(
+            out,
+            "{}",
+            header
+                .iter()
+                .map(|c| csv_cell(c))
+                .collect::<Vec<_>>()
+                .join(",")
+        )
+        .map_err(|e| e.to_string())?;
+        for id in ids {
+            let p = sweep.plan(id);
+            let cells: Vec<String> = std::iter::once(id.to_string())
+                .chain(p.parameters.iter().map(|(_, v)| csv_cell(&cell(v))))
+                .collect();
+            writeln!(out, "{}", cells.join(",")).map_err(|e| e.to_string())?;
+        }
+        return Ok(0);
+    }
+    let dir = a.out.clone().unwrap_or_else(|| {
+        let stem = a
+            .file
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "sweep".into());
+        PathBuf::from(format!("{stem}-runs"))
+    });
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mut jobs = a.jobs.unwrap_or(cores);
+    if let Some(cl) = &sweep.closed_loop {
+        jobs = jobs.min(cl.domain_ids.len());
+    }
+    if !a.quiet {
+        eprintln!(
+            "sweep {}: {} of {} runs on {} thread(s){}, outputs in {}",
+            a.file.display(),
+            ids.len(),
+            sweep.run_count(),
+            jobs.min(ids.len().max(1)),
+            a.shard
+                .map(|(i, n)| format!(", shard {i}/{n}"))
+                .unwrap_or_default(),
+            dir.display()
+        );
+    }
+    let results = run_all(&sweep, &ids, jobs, &dir, a.quiet);
+    let name = match a.shard {
+        Some((i, n)) => format!("summary-{i}-of-{n}.csv"),
+        None => "summary.csv".into(),
+    };
+    let summary = dir.join(name);
+    let mut text = summary_header(&sweep);
+    text.push('\n');
+    for (plan, o) in &results {
+        text.push_str(&summary_row(plan, o));
+        text.push('\n');
+    }
+    std::fs::write(&summary, text)
+        .map_err(|e| format!("cannot write {}: {e}", summary.display()))?;
+    let failed = results.iter().filter(|(_, o)| o.status != "ok").count();
+    if !a.quiet {
+        eprintln!(
+            "sweep: summary in {} ({failed} of {} runs not ok)",
+            summary.display(),
+            results.len()
+        );
+    }
+    Ok(0)
+}
+
+/// Merge summary tables (the shards of one sweep): one header (all must be equal), the
+/// rows sorted by run id; a run in two tables must have the same row in both.
+pub fn merge(tables: &[(String, String)]) -> Result<String, String> {
+    let mut header: Option<(&str, &str)> = None;
+    let mut rows: std::collections::BTreeMap<usize, (&str, &str)> = Default::default();
+    for (name, text) in tables {
+        let mut lines = text.lines();
+        let h = lines
+            .next()
+            .ok_or_else(|| format!("{name}: empty, expected a summary table"))?;
+        match header {
+            None => header = Some((name, h)),
+            Some((first, h0)) if h0 != h => {
+                return Err(format!(
+                    "{name}: its header differs from {first}'s: not the same sweep\n  {h0}\n  {h}"
+                ))
+            }
+            _ => {}
+        }
+        for (i, line) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
+            let id: usize = line
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| {
+                    format!("{name}:{}: expected a run id first, got `{line}`", i + 2)
+                })?;
+            if let Some((other, prev)) = rows.insert(id, (name, line)) {
+                if prev != line {
+                    return Err(format!(
+                        "run {id} is in {other} and {name} with different rows"
+                    ));
+                }
+            }
+        }
+    }
+    let (_, h) = header.ok_or("no summary tables given")?;
+    let mut out = String::from(h);
+    out.push('\n');
+    for (_, line) in rows.values() {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+fn merge_main(args: &[String]) -> Result<(), String> {
+    let mut files = Vec::new();
+    let mut out = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--out" | "-o" => {
+                out = Some(
+                    it.next()
+                        .ok_or_else(|| format!("--out needs a value\n{USAGE}"))?
+                        .clone(),
+                )
+            }
+            "-h" | "--help" => return Err(USAGE.into()),
+            s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{USAGE}")),
+            s => files.push(s.to_string()),
+        }
+    }
+    if files.is_empty() {
+        return Err(format!("merge: which summary tables?\n{USAGE}"));
+    }
+    let tables = files
+        .iter()
+        .map(|f| {
+            std::fs::read_to_string(f)
+                .map(|t| (f.clone(), t))
+                .map_err(|e| format!("cannot read {f}: {e}"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let merged = merge(&tables)?;
+    // Gaps in the ids: a shard missing (the count of the sweep is not in the tables).
+    let ids: Vec<usize> = merged
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').next()?.parse().ok())
+        .collect();
+    if let Some(&last) = ids.last() {
+        let missing = last + 1 - ids.len();
+        if missing > 0 {
+            eprintln!("sweep merge: {missing} run id(s) below {last} are in none of the tables");
+        }
+    }
+    match out {
+        Some(path) => {
+            std::fs::write(&path, merged).map_err(|e| format!("cannot write {path}: {e}"))
+        }
+        None => std::io::stdout()
+            .write_all(merged.as_bytes())
+            .map_err(|e| e.to_string()),
+    }
+}

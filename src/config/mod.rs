@@ -4,6 +4,7 @@
 pub mod embedded;
 pub mod environment;
 pub mod error;
+pub mod fleet;
 pub mod limits;
 pub mod rao_files;
 pub mod ros;

@@ -54,7 +54,7 @@ use super::sensors::{
 use super::vessel::{LoadedVessel, VesselConfig, CATALOGUE};
 use super::ConfigError;
 use crate::model::environment::rao::VesselRaos;
-use crate::model::environment::Environment;
+use crate::model::environment::{Environment, HullLoads};
 use crate::model::integrator::Method;
 use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, Simulator, State, ThrusterState};
@@ -241,6 +241,28 @@ pub struct EventConfig {
     /// Sensor faults from this time on (config::sensors).
     #[serde(default)]
     pub sensor_faults: Vec<SensorFaultConfig>,
+    /// In a fleet scenario: the vessel its commands, wrenches, thruster and sensor faults
+    /// act on (absent: the event changes the environment only).
+    #[serde(default)]
+    pub vessel: Option<String>,
+}
+
+impl EventConfig {
+    /// The event changes environment sections.
+    pub fn changes_environment(&self) -> bool {
+        self.wind.is_some() || self.waves.is_some() || self.current.is_some()
+    }
+    /// The event acts on a vessel (commands, wrench, thruster or sensor faults).
+    pub fn acts_on_vessel(&self) -> bool {
+        !(self.thruster_speed.is_empty()
+            && self.thruster_angle_deg.is_empty()
+            && self.fin_angle_deg.is_empty()
+            && self.tau.is_none()
+            && self.wrench.is_none()
+            && self.fail_thrusters.is_empty()
+            && self.restore_thrusters.is_empty()
+            && self.sensor_faults.is_empty())
+    }
 }
 
 /// The environment sections a timeline event replaces, each a whole section as written
@@ -291,29 +313,51 @@ pub struct TimelineEvent {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ScenarioFile {
+pub(crate) struct ScenarioFile {
     #[serde(default)]
-    simulation: SimulationConfig,
+    pub(crate) simulation: SimulationConfig,
     #[serde(default)]
-    ros: RosConfig,
-    vessel: serde_yaml::Value,
+    pub(crate) ros: RosConfig,
     #[serde(default)]
-    initial: InitialConfig,
+    pub(crate) vessel: Option<serde_yaml::Value>,
+    /// A fleet (config::fleet): each item a vessel with its name, initial state, commands
+    /// and sensors.
     #[serde(default)]
-    environment: Option<serde_yaml::Value>,
+    pub(crate) vessels: Option<Vec<serde_yaml::Value>>,
     #[serde(default)]
-    commands: CommandsConfig,
+    pub(crate) initial: Option<InitialConfig>,
     #[serde(default)]
-    timeline: Vec<EventConfig>,
+    pub(crate) environment: Option<serde_yaml::Value>,
+    #[serde(default)]
+    pub(crate) commands: Option<CommandsConfig>,
+    #[serde(default)]
+    pub(crate) timeline: Vec<EventConfig>,
     /// Sensors added to the vessel's or overriding them by name (config::sensors).
     #[serde(default)]
-    sensors: Vec<serde_yaml::Value>,
+    pub(crate) sensors: Option<Vec<serde_yaml::Value>>,
     #[serde(default)]
-    origin: Option<OriginConfig>,
+    pub(crate) origin: Option<OriginConfig>,
     #[serde(default)]
-    magnetic_field: Option<MagneticFieldConfig>,
+    pub(crate) magnetic_field: Option<MagneticFieldConfig>,
     #[serde(default)]
-    water_depth_m: Option<f64>,
+    pub(crate) water_depth_m: Option<f64>,
+}
+
+/// What one vessel of a scenario file brings: where it sits in the file (`prefix`: empty
+/// for the single `vessel:` form, `vessels[i]` in a fleet), its sections, and the timeline
+/// events that act on it (with their index in the file's `timeline`).
+pub(crate) struct VesselParts<'a> {
+    pub(crate) prefix: String,
+    pub(crate) vessel: &'a serde_yaml::Value,
+    pub(crate) initial: InitialConfig,
+    pub(crate) commands: CommandsConfig,
+    pub(crate) sensors: &'a [serde_yaml::Value],
+    pub(crate) events: Vec<(usize, &'a EventConfig)>,
+    /// The events' environment sections are this scenario's (false in a fleet: the
+    /// fleet's shared environment takes them).
+    pub(crate) own_environment_events: bool,
+    /// Seed of this vessel's sensor noise (the scenario's seed for a single vessel).
+    pub(crate) sensor_seed: u64,
 }
 
 /// A scenario, read and validated.
@@ -334,6 +378,9 @@ pub struct Scenario {
     raos: Option<Arc<VesselRaos>>,
     /// The vessel's sensors with the scenario's changes, world and faults.
     pub sensors: SensorSetup,
+    /// Seed of the sensors' noise streams: the simulation's seed for a single vessel, one
+    /// derived from it and the vessel's name in a fleet (two craft's IMUs differ).
+    pub sensor_seed: u64,
 }
 
 impl Scenario {
@@ -363,50 +410,77 @@ impl Scenario {
         base_dir: &Path,
     ) -> Result<Scenario, ConfigError> {
         let file: ScenarioFile = parse_yaml(text, origin)?;
-        let err = |path: &str, msg: String| ConfigError::at(origin, text, path, msg);
+        check_simulation(&file.simulation, origin, text)?;
+        let err = |path: &str, msg: &str| ConfigError::at(origin, text, path, msg);
+        let vessel = match (&file.vessel, &file.vessels) {
+            (Some(_), Some(_)) => {
+                return Err(err(
+                    "vessels",
+                    "`vessel:` and `vessels:` both given: one craft or a fleet, not both",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(err(
+                    "vessels",
+                    "a fleet scenario: read it with config::fleet::FleetScenario (as `vessel-sim batch` does)",
+                ))
+            }
+            (None, None) => {
+                return Err(ConfigError::new(
+                    origin,
+                    None,
+                    "vessel",
+                    "missing: give `vessel:` (one craft) or `vessels:` (a fleet)",
+                ))
+            }
+            (Some(v), None) => v,
+        };
+        for (i, ev) in file.timeline.iter().enumerate() {
+            if ev.vessel.is_some() {
+                return Err(err(
+                    &format!("timeline[{i}].vessel"),
+                    "only a scenario with `vessels:` names vessels in its timeline",
+                ));
+            }
+        }
+        let parts = VesselParts {
+            prefix: String::new(),
+            vessel,
+            initial: file.initial.clone().unwrap_or_default(),
+            commands: file.commands.clone().unwrap_or_default(),
+            sensors: file.sensors.as_deref().unwrap_or(&[]),
+            events: file.timeline.iter().enumerate().collect(),
+            own_environment_events: true,
+            sensor_seed: file.simulation.seed,
+        };
+        Self::build_vessel(&file, parts, origin, text, base_dir)
+    }
 
+    /// One vessel's scenario from the file's shared sections and that vessel's `parts`.
+    pub(crate) fn build_vessel(
+        file: &ScenarioFile,
+        parts: VesselParts<'_>,
+        origin: &str,
+        text: &str,
+        base_dir: &Path,
+    ) -> Result<Scenario, ConfigError> {
+        let err = |path: &str, msg: String| ConfigError::at(origin, text, path, msg);
+        let key = |k: &str| join_path(&parts.prefix, k);
         let sim = &file.simulation;
         let within = |path: &str, v: f64, range: &Range| -> Result<f64, ConfigError> {
             range.check(v).map_err(|m| err(path, m))
         };
-        within("simulation.rate_hz", sim.rate_hz, &lim::RATE_HZ)?;
-        within(
-            "simulation.real_time_factor",
-            sim.real_time_factor,
-            &lim::REAL_TIME_FACTOR,
-        )?;
-        within(
-            "simulation.lockstep_timeout_s",
-            sim.lockstep_timeout_s,
-            &lim::LOCKSTEP_TIMEOUT_S,
-        )?;
-        if let Some(p) = sim.realtime_priority {
-            if !(1..=99).contains(&p) {
-                return Err(err(
-                    "simulation.realtime_priority",
-                    format!("expected a SCHED_FIFO priority 1-99, got {p}"),
-                ));
-            }
-        }
-        if !(1..=1000).contains(&sim.substeps) {
-            return Err(err(
-                "simulation.substeps",
-                format!("expected an integer in 1..=1000, got {}", sim.substeps),
-            ));
-        }
-        if let Some(d) = sim.duration_s {
-            within("simulation.duration_s", d, &lim::DURATION_S)?;
-        }
 
         // The vessel: catalogue name, path, or inline mapping.
-        let vessel = match &file.vessel {
-            serde_yaml::Value::String(s) => resolve_vessel(s, origin, text, base_dir)?,
+        let vessel_key = key("vessel");
+        let vessel = match parts.vessel {
+            serde_yaml::Value::String(s) => resolve_vessel(s, origin, text, base_dir, &vessel_key)?,
             v @ serde_yaml::Value::Mapping(_) => {
-                VesselConfig::from_value(v.clone(), origin, text, "vessel", base_dir)?
+                VesselConfig::from_value(v.clone(), origin, text, &vessel_key, base_dir)?
             }
             _ => {
                 return Err(err(
-                    "vessel",
+                    &vessel_key,
                     "expected a catalogue name, a path to a vessel file, or a mapping".into(),
                 ))
             }
@@ -421,7 +495,7 @@ impl Scenario {
             })
         };
 
-        let (eta, nu) = (&file.initial.eta, &file.initial.nu);
+        let (eta, nu) = (&parts.initial.eta, &parts.initial.nu);
         for (k, v, range) in [
             ("eta.north_m", eta.north_m, &lim::POSITION_M),
             ("eta.east_m", eta.east_m, &lim::POSITION_M),
@@ -436,11 +510,11 @@ impl Scenario {
             ("nu.q_deg_s", nu.q_deg_s, &lim::RATE_DEG_S),
             ("nu.r_deg_s", nu.r_deg_s, &lim::RATE_DEG_S),
         ] {
-            within(&format!("initial.{k}"), v, range)?;
+            within(&key(&format!("initial.{k}")), v, range)?;
         }
-        if file.initial.eta.pitch_deg.abs() >= 90.0 {
+        if parts.initial.eta.pitch_deg.abs() >= 90.0 {
             return Err(err(
-                "initial.eta.pitch_deg",
+                &key("initial.eta.pitch_deg"),
                 "expected |pitch| < 90 deg (zyx Euler angles)".into(),
             ));
         }
@@ -452,14 +526,14 @@ impl Scenario {
                 within(path, v, &lim::SHAFT_SPEED_RAD_S)?,
             ))
         };
-        for (name, &v) in &file.initial.thruster_speed {
-            speed(&format!("initial.thruster_speed.{name}"), name, v)?;
+        for (name, &v) in &parts.initial.thruster_speed {
+            speed(&key(&format!("initial.thruster_speed.{name}")), name, v)?;
         }
-        for (name, &v) in &file.commands.thruster_speed {
-            speed(&format!("commands.thruster_speed.{name}"), name, v)?;
+        for (name, &v) in &parts.commands.thruster_speed {
+            speed(&key(&format!("commands.thruster_speed.{name}")), name, v)?;
         }
-        for (name, &v) in &file.commands.thruster_angle_deg {
-            let path = format!("commands.thruster_angle_deg.{name}");
+        for (name, &v) in &parts.commands.thruster_angle_deg {
+            let path = key(&format!("commands.thruster_angle_deg.{name}"));
             index(&path, name)?;
             within(&path, v, &lim::ANGLE_COMMAND_DEG)?;
         }
@@ -486,8 +560,8 @@ impl Scenario {
             }
             Ok(())
         };
-        if let Some(t) = &file.commands.tau {
-            tau_ok("commands.tau", t)?;
+        if let Some(t) = &parts.commands.tau {
+            tau_ok(&key("commands.tau"), t)?;
         }
         let fin_names = vessel.fin_names();
         let fin_index = |path: &str, name: &str| -> Result<usize, ConfigError> {
@@ -505,8 +579,8 @@ impl Scenario {
                 within(path, v, &lim::ANGLE_COMMAND_DEG)?,
             ))
         };
-        for (name, &v) in &file.commands.fin_angle_deg {
-            fin_angle(&format!("commands.fin_angle_deg.{name}"), name, v)?;
+        for (name, &v) in &parts.commands.fin_angle_deg {
+            fin_angle(&key(&format!("commands.fin_angle_deg.{name}")), name, v)?;
         }
 
         // Environment: keep the raw section so timeline events can replace sub-sections.
@@ -519,8 +593,8 @@ impl Scenario {
 
         // Timeline.
         let mut running_env = raw_env;
-        let mut timeline = Vec::with_capacity(file.timeline.len());
-        for (i, ev) in file.timeline.iter().enumerate() {
+        let mut timeline = Vec::with_capacity(parts.events.len());
+        for &(i, ev) in &parts.events {
             let p = format!("timeline[{i}]");
             if !(ev.at_s.is_finite() && ev.at_s >= 0.0) {
                 return Err(err(
@@ -586,44 +660,17 @@ impl Scenario {
                 e.restore_thrusters
                     .push(index(&format!("{p}.restore_thrusters[{k}]"), name)?);
             }
-            for (key, val) in [
-                ("wind", &ev.wind),
-                ("waves", &ev.waves),
-                ("current", &ev.current),
-            ] {
-                if let (Some(v), serde_yaml::Value::Mapping(m)) = (val, &mut running_env) {
-                    m.insert(serde_yaml::Value::String(key.into()), v.clone());
-                }
-            }
-            if ev.wind.is_some() || ev.waves.is_some() || ev.current.is_some() {
-                // Validated as a whole environment (the scenario's, changed by the events
-                // before it in the file); errors are reported at the event.
-                let cfg: EnvironmentConfig = serde_path_to_error::deserialize(running_env.clone())
-                    .map_err(|er| {
-                        let path = er.path().to_string();
-                        err(
-                            &p,
-                            format!(
-                                "environment after this event, at `{path}`: {}",
-                                er.into_inner()
-                            ),
-                        )
-                    })?;
-                e.environment = Some(EnvironmentChange {
-                    wind: cfg.wind.filter(|_| ev.wind.is_some()),
-                    waves: cfg.waves.filter(|_| ev.waves.is_some()),
-                    current: cfg.current.filter(|_| ev.current.is_some()),
-                });
+            if parts.own_environment_events {
+                e.environment = environment_change(ev, &mut running_env, &p, origin, text)?;
             }
             timeline.push(e);
         }
         timeline.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
 
-        let faults: Vec<PlacedFault> = file
-            .timeline
+        let faults: Vec<PlacedFault> = parts
+            .events
             .iter()
-            .enumerate()
-            .flat_map(|(i, ev)| {
+            .flat_map(|&(i, ev)| {
                 ev.sensor_faults.iter().enumerate().map(move |(k, f)| {
                     (
                         ev.at_s,
@@ -641,11 +688,11 @@ impl Scenario {
                 text: &vessel.text,
                 list_path: &vessel_list,
             },
-            &file.sensors,
+            parts.sensors,
             SensorSource {
                 origin,
                 text,
-                list_path: "sensors",
+                list_path: &key("sensors"),
             },
             WorldParameters {
                 origin: file.origin,
@@ -668,18 +715,19 @@ impl Scenario {
         };
 
         let scenario = Scenario {
-            simulation: file.simulation,
-            ros: file.ros,
+            simulation: file.simulation.clone(),
+            ros: file.ros.clone(),
             vessel,
-            initial: file.initial,
+            initial: parts.initial,
             environment,
-            commands: file.commands,
+            commands: parts.commands,
             timeline,
             origin: origin.to_string(),
             text: text.to_string(),
             base_dir: base_dir.to_path_buf(),
             raos,
             sensors,
+            sensor_seed: parts.sensor_seed,
         };
         // Fail early on an environment the environment builder refuses, the scenario's
         // and each one a timeline event leaves in force (errors named at the event).
@@ -845,7 +893,7 @@ impl Scenario {
         SensorSuite::new(
             self.sensors.specs.clone(),
             self.sensors.model_world(&self.vessel),
-            self.simulation.seed,
+            self.sensor_seed,
             self.step_s(),
         )
     }
@@ -853,6 +901,32 @@ impl Scenario {
     /// A simulator for this scenario, at the initial state, with its environment.
     pub fn build_simulator(&self) -> Result<Simulator, ConfigError> {
         let env = self.build_environment(&self.environment)?;
+        Ok(self.simulator_in(env))
+    }
+
+    /// What this vessel's hull brings to a shared environment (model::world): its wind
+    /// coefficients, zero-speed current load and RAO tables.
+    pub fn build_hull_loads(&self) -> Result<HullLoads, ConfigError> {
+        let v = &self.vessel;
+        let wind = v
+            .config
+            .wind
+            .as_ref()
+            .map(|w| w.build(&v.origin, &v.text, &join_path(&v.prefix, "wind")))
+            .transpose()?;
+        let current_load = v
+            .config
+            .current_load
+            .as_ref()
+            .map(|l| l.build(&v.origin, &v.text, &join_path(&v.prefix, "current_load")))
+            .transpose()?;
+        Ok(HullLoads::new(wind, current_load, self.raos.clone()))
+    }
+
+    /// A simulator for this scenario at the initial state in `environment` (a calm one
+    /// for a craft of a World, whose sea is the World's).
+    pub fn simulator_in(&self, environment: Environment) -> Simulator {
+        let env = environment;
         let mut sim = Simulator::new(
             self.vessel.vessel.clone(),
             self.vessel.thrusters.clone(),
@@ -865,7 +939,7 @@ impl Scenario {
             IntegratorKind::Rk4 => Method::Rk4,
             IntegratorKind::Euler => Method::Euler,
         });
-        Ok(sim)
+        sim
     }
 }
 
@@ -878,6 +952,7 @@ fn resolve_vessel(
     origin: &str,
     text: &str,
     base_dir: &Path,
+    key_path: &str,
 ) -> Result<LoadedVessel, ConfigError> {
     let looks_like_path = s.contains('/') || s.ends_with(".yaml") || s.ends_with(".yml");
     if !looks_like_path {
@@ -893,10 +968,95 @@ fn resolve_vessel(
     Err(ConfigError::at(
         origin,
         text,
-        "vessel",
+        key_path,
         format!(
             "`{s}` is neither a catalogue vessel ({names:?}) nor a file ({} not found)",
             path.display()
         ),
     ))
+}
+
+/// The `simulation:` section's limits.
+pub(crate) fn check_simulation(
+    sim: &SimulationConfig,
+    origin: &str,
+    text: &str,
+) -> Result<(), ConfigError> {
+    let err = |path: &str, msg: String| ConfigError::at(origin, text, path, msg);
+    let within = |path: &str, v: f64, range: &Range| -> Result<f64, ConfigError> {
+        range.check(v).map_err(|m| err(path, m))
+    };
+    within("simulation.rate_hz", sim.rate_hz, &lim::RATE_HZ)?;
+    within(
+        "simulation.real_time_factor",
+        sim.real_time_factor,
+        &lim::REAL_TIME_FACTOR,
+    )?;
+    within(
+        "simulation.lockstep_timeout_s",
+        sim.lockstep_timeout_s,
+        &lim::LOCKSTEP_TIMEOUT_S,
+    )?;
+    if let Some(p) = sim.realtime_priority {
+        if !(1..=99).contains(&p) {
+            return Err(err(
+                "simulation.realtime_priority",
+                format!("expected a SCHED_FIFO priority 1-99, got {p}"),
+            ));
+        }
+    }
+    if !(1..=1000).contains(&sim.substeps) {
+        return Err(err(
+            "simulation.substeps",
+            format!("expected an integer in 1..=1000, got {}", sim.substeps),
+        ));
+    }
+    if let Some(d) = sim.duration_s {
+        within("simulation.duration_s", d, &lim::DURATION_S)?;
+    }
+
+    Ok(())
+}
+
+/// The environment sections event `ev` (at key path `p`) replaces, validated as the whole
+/// environment it leaves in force: `running_env`, the scenario's raw section changed by
+/// the events before it in the file, which this one then changes.
+pub(crate) fn environment_change(
+    ev: &EventConfig,
+    running_env: &mut serde_yaml::Value,
+    p: &str,
+    origin: &str,
+    text: &str,
+) -> Result<Option<EnvironmentChange>, ConfigError> {
+    for (key, val) in [
+        ("wind", &ev.wind),
+        ("waves", &ev.waves),
+        ("current", &ev.current),
+    ] {
+        if let (Some(v), serde_yaml::Value::Mapping(m)) = (val, &mut *running_env) {
+            m.insert(serde_yaml::Value::String(key.into()), v.clone());
+        }
+    }
+    if !ev.changes_environment() {
+        return Ok(None);
+    }
+    // Validated as a whole environment; errors are reported at the event.
+    let cfg: EnvironmentConfig =
+        serde_path_to_error::deserialize(running_env.clone()).map_err(|er| {
+            let path = er.path().to_string();
+            ConfigError::at(
+                origin,
+                text,
+                p,
+                format!(
+                    "environment after this event, at `{path}`: {}",
+                    er.into_inner()
+                ),
+            )
+        })?;
+    Ok(Some(EnvironmentChange {
+        wind: cfg.wind.filter(|_| ev.wind.is_some()),
+        waves: cfg.waves.filter(|_| ev.waves.is_some()),
+        current: cfg.current.filter(|_| ev.current.is_some()),
+    }))
 }

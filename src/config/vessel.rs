@@ -155,6 +155,11 @@ pub struct VesselConfig {
     /// at CO; a component not given is the vessel's own scale (`default_tau_max`).
     #[serde(default)]
     pub tau_max: Option<TauMaxConfig>,
+    /// Radius of a sphere about CO holding the whole hull, m, for the closest point of
+    /// approach between craft in a fleet (absent: derived from the main dimensions,
+    /// config::fleet::bounding_radius_m).
+    #[serde(default)]
+    pub bounding_radius_m: Option<f64>,
 }
 
 /// `tau_max:` of a vessel file: |tau_i| <= the value, N and N m.

@@ -9,6 +9,7 @@ pub mod sensors;
 pub mod simulator;
 pub mod thrusters;
 pub mod vessel;
+pub mod world;
 
 /// 6-vector of generalized quantities (eta, nu, tau), NED/FRD, SI.
 pub type Vector6 = nalgebra::Vector6<f64>;

@@ -329,6 +329,18 @@ impl Simulator {
         self.state = self.initial.clone();
         self.state.time_s = t;
     }
+    /// Put the craft at `eta` moving with `nu`, actuators at rest and fins level, keeping
+    /// the clock (e.g. to re-place one craft of several sharing a clock).
+    pub fn place(&mut self, eta: Vector6, nu: Vector6) {
+        let mut state = State::new(eta, nu);
+        state.time_s = self.state.time_s;
+        state
+            .thrusters
+            .resize(self.thrusters.len(), ThrusterState::default());
+        state.fin_angles_rad.resize(self.fins.len(), 0.0);
+        self.state = state;
+    }
+
     /// Replace the whole state (time included); thrusters are resized to the vessel's.
     pub fn set_state(&mut self, state: State) {
         self.epoch_s = state.time_s;
@@ -392,6 +404,20 @@ impl Simulator {
         commands: &Commands,
         sample: EnvironmentSample,
     ) -> Result<&StepOutput, SimError> {
+        let relative_current = self.environment.current_via_relative_velocity();
+        self.step_in_sea(commands, sample, relative_current)
+    }
+
+    /// Advance one step with an environment sample from a sea shared with other craft
+    /// (`Environment::evaluate` on this craft's `HullLoads`); `relative_current` is the
+    /// hull's `current_via_relative_velocity()`. This simulator's own environment is not
+    /// read.
+    pub fn step_in_sea(
+        &mut self,
+        commands: &Commands,
+        sample: EnvironmentSample,
+        relative_current: bool,
+    ) -> Result<&StepOutput, SimError> {
         let h = self.step_s;
         let quaternion = self.vessel.attitude == AttitudeRepresentation::Quaternion;
 
@@ -422,7 +448,6 @@ impl Simulator {
 
         // A vessel with zero-speed current coefficients (39)-(41) takes the current as the
         // load `tau_current` instead of through nu_r (counting it twice otherwise).
-        let relative_current = self.environment.current_via_relative_velocity();
         let tau_env = sample.tau_wind + sample.tau_waves + sample.tau_drift + sample.tau_current;
         let tau_held = tau_env + commands.tau_body;
         let current_ned = if relative_current {

@@ -4,6 +4,16 @@
 //! simulator calls `Environment::sample(time_s, eta, nu)` and holds the sample over
 //! the step (RK4 stages see the same loads and the same NED current).
 //!
+//! One sea for several craft: `sample` is two stages, `advance(time_s)` (the random
+//! processes step once: Gauss-Markov current and wind direction, gusts, the ramp; the
+//! result, `SeaNow`, does not depend on any craft) and `evaluate(eta, nu, hull)` (the
+//! loads on one hull at its own position and velocity, reading only `SeaNow` and the sea's
+//! components). A `HullLoads` holds what belongs to a hull rather than to the sea: its wind
+//! coefficients, zero-speed current load and RAOs prepared for this sea. Two craft at the
+//! same place and time therefore see the same elevation, wind and current, bit for bit.
+//! A single-vessel `Environment` carries its hull's parts itself (`sample` uses them);
+//! `split_hull` takes them out for a shared sea.
+//!
 //! Modules: `spectra` (S(omega)), `waves` (components, elevation, encounter frequency),
 //! `wind_coefficients` (Blendermann, Isherwood, tables), `wind` (relative wind, loads),
 //! `gusts` (gust spectra as harmonics), `gauss_markov` (exact first-order processes),
@@ -27,7 +37,8 @@ use self::current::{CurrentModel, ZeroSpeedCurrentLoad};
 use self::rao::VesselRaos;
 use self::wave_loads::WaveLoadModel;
 use self::waves::WaveField;
-use self::wind::WindModel;
+use self::wind::{wind_load, wind_velocity_ned, WindModel};
+use self::wind_coefficients::WindCoefficients;
 use super::{Vector3, Vector6};
 
 /// The environment at the craft for one step. Loads in BODY at CO, SI.
@@ -55,6 +66,71 @@ pub struct Waves {
     loads: Option<WaveLoadModel>,
 }
 
+/// The environment's state at one instant, the same for every craft: what
+/// `Environment::advance` computes once per step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SeaNow {
+    /// The instant, s.
+    pub time_s: f64,
+    /// The start-up ramp factor r at `time_s` (1 without a ramp).
+    pub ramp: f64,
+    /// Wind velocity at 10 m in NED (the way the air moves), ramp applied, m/s (zero
+    /// without wind). Uniform in space.
+    pub wind_ned_mps: Vector3,
+    /// Current velocity in NED (the way the water moves), ramp applied, m/s (zero without
+    /// current). Uniform in space.
+    pub current_ned_mps: Vector3,
+}
+
+/// What one hull brings to the loads of an environment it shares with other craft: its
+/// wind coefficients, its zero-speed current load and its RAO tables, these prepared for
+/// the environment's sea (`prepare`, again whenever the sea changes).
+#[derive(Clone, Debug, Default)]
+pub struct HullLoads {
+    wind: Option<WindCoefficients>,
+    current_load: Option<ZeroSpeedCurrentLoad>,
+    raos: Option<Arc<VesselRaos>>,
+    waves: Option<WaveLoadModel>,
+}
+
+impl HullLoads {
+    /// A hull's load models; call `prepare` with the environment before evaluating.
+    pub fn new(
+        wind: Option<WindCoefficients>,
+        current_load: Option<ZeroSpeedCurrentLoad>,
+        raos: Option<Arc<VesselRaos>>,
+    ) -> Self {
+        Self {
+            wind,
+            current_load,
+            raos,
+            waves: None,
+        }
+    }
+
+    /// Prepare the RAOs for `environment`'s sea (allocates: call when the sea changes,
+    /// not per step).
+    pub fn prepare(&mut self, environment: &Environment) {
+        self.waves = match (&self.raos, environment.waves()) {
+            (Some(raos), Some(w)) => Some(WaveLoadModel::new(raos.clone(), w.field.components())),
+            _ => None,
+        };
+    }
+
+    /// As `Environment::current_via_relative_velocity` for this hull: false when it takes
+    /// the current as the zero-speed coefficient load instead.
+    pub fn current_via_relative_velocity(&self) -> bool {
+        self.current_load.is_none()
+    }
+
+    pub fn wind_coefficients(&self) -> Option<&WindCoefficients> {
+        self.wind.as_ref()
+    }
+    pub fn raos(&self) -> Option<&Arc<VesselRaos>> {
+        self.raos.as_ref()
+    }
+}
+
 /// All environment models of one scenario. `Environment::calm()` is no wind, waves or current.
 #[derive(Clone, Debug, Default)]
 pub struct Environment {
@@ -66,6 +142,8 @@ pub struct Environment {
     ramp_s: f64,
     /// Time of the first sample: the ramp runs from there.
     ramp_origin_s: Option<f64>,
+    /// The last `advance`.
+    now: SeaNow,
 }
 
 impl Environment {
@@ -160,33 +238,124 @@ impl Environment {
         self.ramp_origin_s = old.ramp_origin_s;
     }
 
-    /// Sample the environment at `time_s` for a craft at `eta` moving with `nu`.
+    /// Sample the environment at `time_s` for a craft at `eta` moving with `nu`, with
+    /// this environment's own hull parts: `advance(time_s)`, then the loads on that hull.
     /// Advances the Gauss-Markov processes by the time since the previous sample.
     pub fn sample(&mut self, time_s: f64, eta: &Vector6, nu: &Vector6) -> EnvironmentSample {
-        let mut out = EnvironmentSample::default();
+        self.advance(time_s);
+        let (field, wave_model) = match self.waves.as_mut() {
+            Some(w) => (Some(&w.field), w.loads.as_mut()),
+            None => (None, None),
+        };
+        let wind_coefficients = self.wind.as_ref().and_then(|w| w.coefficients());
+        evaluate_parts(
+            &self.now,
+            self.wind.as_ref(),
+            self.current.is_some(),
+            field,
+            wind_coefficients,
+            self.current_load.as_ref(),
+            wave_model,
+            eta,
+            nu,
+        )
+    }
+
+    /// Advance the random processes to `time_s` (by the time since the previous advance;
+    /// once per step, whatever the number of craft) and compute what is the same for
+    /// every craft. The ramp starts at the first call.
+    pub fn advance(&mut self, time_s: f64) -> SeaNow {
         if self.ramp_origin_s.is_none() {
             self.ramp_origin_s = Some(time_s);
         }
         let r = self.ramp_factor(time_s);
+        let mut now = SeaNow {
+            time_s,
+            ramp: r,
+            ..SeaNow::default()
+        };
         if let Some(wind) = self.wind.as_mut() {
-            let (v, tau) = wind.sample_scaled(time_s, eta, nu, r);
-            out.wind_ned_mps = v;
-            out.tau_wind = tau;
+            let (speed, direction) = wind.advance(time_s);
+            now.wind_ned_mps = wind_velocity_ned(speed * r, direction);
         }
         if let Some(current) = self.current.as_mut() {
-            out.current_ned_mps = current.advance(time_s) * r;
-            if let Some(load) = &self.current_load {
-                out.tau_current = load.load(&out.current_ned_mps, eta[5]);
-            }
+            now.current_ned_mps = current.advance(time_s) * r;
         }
-        if let Some(waves) = self.waves.as_mut() {
-            out.wave_elevation_m = r * waves.field.elevation(time_s, eta[0], eta[1]);
-            if let Some(model) = waves.loads.as_mut() {
-                let l = model.evaluate(waves.field.components(), time_s, eta, nu);
-                out.tau_waves = l.first_order * r;
-                out.tau_drift = l.drift * (r * r);
-            }
-        }
-        out
+        self.now = now;
+        now
     }
+
+    /// The state of the last `advance`.
+    pub fn now(&self) -> &SeaNow {
+        &self.now
+    }
+
+    /// The environment at the last `advance`'s instant for a craft at `eta` moving with
+    /// `nu`, on `hull` (prepared for this environment's sea). Changes nothing shared:
+    /// any number of craft may be evaluated between two advances, in any order.
+    pub fn evaluate(&self, eta: &Vector6, nu: &Vector6, hull: &mut HullLoads) -> EnvironmentSample {
+        evaluate_parts(
+            &self.now,
+            self.wind.as_ref(),
+            self.current.is_some(),
+            self.waves.as_ref().map(|w| &w.field),
+            hull.wind.as_ref(),
+            hull.current_load.as_ref(),
+            hull.waves.as_mut(),
+            eta,
+            nu,
+        )
+    }
+
+    /// Take this environment's hull parts out (wind coefficients, zero-speed current
+    /// load, prepared RAOs), leaving the sea alone: one vessel's environment becomes the
+    /// shared sea of several, its hull one of theirs.
+    pub fn split_hull(&mut self) -> HullLoads {
+        let waves = self.waves.as_mut().and_then(|w| w.loads.take());
+        HullLoads {
+            wind: self.wind.as_mut().and_then(|w| w.take_coefficients()),
+            current_load: self.current_load.take(),
+            raos: waves.as_ref().map(|m| m.raos().clone()),
+            waves,
+        }
+    }
+}
+
+/// The loads of one hull at `eta`, `nu` in the sea state `now`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn evaluate_parts(
+    now: &SeaNow,
+    wind: Option<&WindModel>,
+    has_current: bool,
+    field: Option<&WaveField>,
+    wind_coefficients: Option<&WindCoefficients>,
+    current_load: Option<&ZeroSpeedCurrentLoad>,
+    wave_model: Option<&mut WaveLoadModel>,
+    eta: &Vector6,
+    nu: &Vector6,
+) -> EnvironmentSample {
+    let mut out = EnvironmentSample::default();
+    let (time_s, r) = (now.time_s, now.ramp);
+    if let Some(wind) = wind {
+        out.wind_ned_mps = now.wind_ned_mps;
+        if let Some(c) = wind_coefficients {
+            out.tau_wind = wind_load(c, wind.air_density_kg_m3, &now.wind_ned_mps, eta, nu);
+        }
+    }
+    if has_current {
+        out.current_ned_mps = now.current_ned_mps;
+        if let Some(load) = current_load {
+            out.tau_current = load.load(&out.current_ned_mps, eta[5]);
+        }
+    }
+    if let Some(field) = field {
+        out.wave_elevation_m = r * field.elevation(time_s, eta[0], eta[1]);
+        if let Some(model) = wave_model {
+            let l = model.evaluate(field.components(), time_s, eta, nu);
+            out.tau_waves = l.first_order * r;
+            out.tau_drift = l.drift * (r * r);
+        }
+    }
+    out
 }

@@ -29,6 +29,21 @@ pub fn relative_wind(u_mps: f64, v_mps: f64, psi_rad: f64, wind_ned_mps: &Vector
     ((u_rw * u_rw + v_rw * v_rw).sqrt(), -v_rw.atan2(u_rw))
 }
 
+/// The wind load (12) in BODY at CO on a hull with `coefficients` at `eta` moving with `nu`,
+/// in air of `air_density_kg_m3` moving with `wind_ned_mps`.
+#[inline]
+pub fn wind_load(
+    coefficients: &WindCoefficients,
+    air_density_kg_m3: f64,
+    wind_ned_mps: &Vector3,
+    eta: &Vector6,
+    nu: &Vector6,
+) -> Vector6 {
+    let (v_rw, gamma) = relative_wind(nu[0], nu[1], eta[5], wind_ned_mps);
+    let q = 0.5 * air_density_kg_m3 * v_rw * v_rw;
+    Vector6::from(coefficients.load_per_q(gamma)) * q
+}
+
 /// NED velocity of air blowing FROM `direction_from_rad` (clockwise from North) at `speed_mps`.
 #[inline]
 pub fn wind_velocity_ned(speed_mps: f64, direction_from_rad: f64) -> Vector3 {
@@ -127,13 +142,14 @@ impl WindModel {
         let wind_ned = wind_velocity_ned(speed * scale, direction);
         let tau = match &self.coefficients {
             None => Vector6::zeros(),
-            Some(c) => {
-                let (v_rw, gamma) = relative_wind(nu[0], nu[1], eta[5], &wind_ned);
-                let q = 0.5 * self.air_density_kg_m3 * v_rw * v_rw;
-                Vector6::from(c.load_per_q(gamma)) * q
-            }
+            Some(c) => wind_load(c, self.air_density_kg_m3, &wind_ned, eta, nu),
         };
         (wind_ned, tau)
+    }
+
+    /// The hull's coefficients taken out (a shared wind for several hulls keeps none).
+    pub fn take_coefficients(&mut self) -> Option<WindCoefficients> {
+        self.coefficients.take()
     }
 
     /// Direction wander state (rad), to carry over to a rebuilt model.

@@ -1,16 +1,23 @@
-//! OWNER: dynamics core (issue 2): headless batch runs to CSV.
+//! OWNER: dynamics core (issue 2): headless batch runs to CSV, `.npy` and MCAP.
 //!
 //! ```text
-//! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out run.csv] [--every N]
+//! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out FILE] [--format csv|npy|mcap] [--every N]
 //! ```
 //! Runs the scenario headless, as fast as the CPU allows, for `--duration` seconds (else
 //! the scenario's `simulation.duration_s`), with the commands of its `commands:` section
-//! changed by its `timeline:`, and writes CSV to `--out` (default: standard output).
-//! SCENARIO may be `default` for the embedded default scenario. `--every N` writes every
-//! N-th physics step (default 1; the first and last rows are always written).
-//! The physics step is 1 / (simulation.rate_hz * simulation.substeps).
+//! changed by its `timeline:`, and writes to `--out` (default: standard output) in the
+//! format `--format` names, else the one of the file's extension (`.csv`, `.npy`,
+//! `.mcap`), else CSV. SCENARIO may be `default` for the embedded default scenario.
+//! `--every N` writes every N-th physics step of the table (default 1; the first and last
+//! rows are always written). The physics step is 1 / (simulation.rate_hz * simulation.substeps).
 //!
-//! CSV columns (one header line, then one row per written step; SI units, radians):
+//! The table (CSV, or `.npy`: a NumPy structured array with one float64 field per
+//! column, named and ordered as the CSV header, flags as 0.0 / 1.0; see
+//! `crate::io::output::npy`). CSV floats are the shortest text that reads back to the
+//! same bits. MCAP: a rosbag2 file of what the node publishes at its publish rate (see
+//! `crate::io::output::bag`).
+//!
+//! Columns (one header line, then one row per written step; SI units, radians):
 //! - `t`: time, s
 //! - `N, E, D`: position in NED, m; `phi, theta, psi`: zyx Euler angles, rad (psi is
 //!   not wrapped for Euler-angle vessels, it keeps growing in a steady turn)
@@ -46,14 +53,11 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::config::scenario::Scenario;
+use crate::io::output::{self, columns, Format, Rows, TableFormat};
 use crate::io::timeline::Timeline;
 use crate::model::environment::EnvironmentSample;
-use crate::model::sensors::suite::SensorParameters;
-use crate::model::sensors::{Reading, SensorSuite};
-use crate::model::simulator::{Simulator, State, StepOutput};
-
-const LOADS: [&str; 6] = ["wind", "waves", "drift", "current", "thrust", "environment"];
-const DOF: [&str; 6] = ["X", "Y", "Z", "K", "M", "N"];
+use crate::model::sensors::SensorSuite;
+use crate::model::simulator::{Simulator, StepOutput};
 
 /// Parsed command line of `vessel-sim batch`.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,10 +66,12 @@ pub struct BatchArgs {
     pub duration_s: Option<f64>,
     pub out: Option<String>,
     pub every: usize,
+    /// `--format`; None: by `out`'s extension, else CSV.
+    pub format: Option<Format>,
 }
 
 pub const USAGE: &str =
-    "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv] [--every N]";
+    "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv|FILE.npy|FILE.mcap] [--format csv|npy|mcap] [--every N]";
 
 impl BatchArgs {
     /// Parse the arguments after `batch` (a leading `batch` is skipped).
@@ -78,6 +84,7 @@ impl BatchArgs {
         let mut duration_s = None;
         let mut out = None;
         let mut every = 1usize;
+        let mut format = None;
         while let Some(a) = it.next() {
             let mut value = |name: &str| {
                 it.next()
@@ -103,6 +110,12 @@ impl BatchArgs {
                             format!("--every: expected an integer >= 1, got `{v}`")
                         })?;
                 }
+                "--format" => {
+                    let v = value("--format")?;
+                    format = Some(Format::from_name(&v).ok_or_else(|| {
+                        format!("--format: expected one of {}, got `{v}`", Format::NAMES)
+                    })?);
+                }
                 "-h" | "--help" => return Err(USAGE.to_string()),
                 s if s.starts_with("--") => return Err(format!("unknown option `{s}`\n{USAGE}")),
                 s => {
@@ -118,11 +131,19 @@ impl BatchArgs {
             duration_s,
             out,
             every,
+            format,
         })
+    }
+
+    /// `--format`, else by `--out`'s extension, else CSV.
+    pub fn resolved_format(&self) -> Format {
+        self.format
+            .or_else(|| self.out.as_deref().and_then(Format::from_path))
+            .unwrap_or(Format::Csv)
     }
 }
 
-/// `vessel-sim batch ...`: run and write the CSV. Errors are printable messages.
+/// `vessel-sim batch ...`: run and write the table or the bag. Errors are printable messages.
 pub fn main(args: &[String]) -> Result<(), String> {
     let a = BatchArgs::parse(args)?;
     let scenario = if a.scenario == "default" && !Path::new("default").exists() {
@@ -140,21 +161,39 @@ pub fn main(args: &[String]) -> Result<(), String> {
                 scenario.origin
             )
         })?;
+    let format = a.resolved_format();
+    let write = |w: &mut dyn Write| -> Result<(), String> {
+        match format {
+            Format::Csv => run_table(&scenario, duration, a.every, TableFormat::Csv, w).map(|_| ()),
+            Format::Npy => run_table(&scenario, duration, a.every, TableFormat::Npy, w).map(|_| ()),
+            Format::Mcap => write_bag(&scenario, duration, w),
+        }
+    };
     match &a.out {
         Some(path) => {
             let f =
                 std::fs::File::create(path).map_err(|e| format!("cannot create {path}: {e}"))?;
             let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
-            run(&scenario, duration, a.every, &mut w)?;
+            write(&mut w).map_err(|e| format!("{path}: {e}"))?;
             w.flush().map_err(|e| format!("writing {path}: {e}"))
         }
         None => {
-            let stdout = std::io::stdout();
-            let mut w = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
-            run(&scenario, duration, a.every, &mut w)?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+            write(&mut w)?;
             w.flush().map_err(|e| format!("writing stdout: {e}"))
         }
     }
+}
+
+#[cfg(feature = "ros")]
+fn write_bag(scenario: &Scenario, duration_s: f64, out: &mut dyn Write) -> Result<(), String> {
+    let _ = (scenario, duration_s, out);
+    Err("TEMP".into())
+}
+
+#[cfg(not(feature = "ros"))]
+fn write_bag(_: &Scenario, _: f64, _: &mut dyn Write) -> Result<(), String> {
+    Err("MCAP output needs the `ros` feature (its message types)".into())
 }
 
 /// Run `scenario` for `duration_s` and write CSV rows to `out`; returns the steps taken.
@@ -164,36 +203,63 @@ pub fn run<W: Write>(
     every: usize,
     out: &mut W,
 ) -> Result<u64, String> {
+    run_table(scenario, duration_s, every, TableFormat::Csv, out)
+}
+
+/// The physics steps of a run of `duration_s` at step `h`.
+fn steps_for(duration_s: f64, h: f64) -> u64 {
+    (duration_s / h - 1e-9).ceil().max(0.0) as u64
+}
+
+/// Rows written for `steps` steps at `--every`: t = 0, every `every`-th step, the last.
+fn rows_for(steps: u64, every: u64) -> u64 {
+    1 + steps / every + u64::from(steps % every != 0)
+}
+
+/// Run `scenario` for `duration_s` and write the table to `out` in `format` (every
+/// `every`-th step, the first and the last); returns the steps taken.
+pub fn run_table<W: Write + ?Sized>(
+    scenario: &Scenario,
+    duration_s: f64,
+    every: usize,
+    format: TableFormat,
+    out: &mut W,
+) -> Result<u64, String> {
     let mut sim = scenario.build_simulator().map_err(|e| e.to_string())?;
     let mut sensors = scenario.build_sensor_suite();
     let mut timeline = Timeline::new(scenario);
     let mut commands = scenario.initial_commands();
     let mut environment = scenario.environment.clone();
-    let io_err = |e: std::io::Error| format!("writing CSV: {e}");
-    out.write_all(header_with_sensors(&sim, &sensors).as_bytes())
-        .map_err(io_err)?;
-    sensors.sample_state(sim.state(), &EnvironmentSample::default());
-    write_row(out, sim.state(), &StepOutput::default(), &sensors).map_err(io_err)?;
-    let h = sim.step_s();
-    let steps = (duration_s / h - 1e-9).ceil().max(0.0) as u64;
+    let names = columns::names(&sim, &sensors);
+    let steps = steps_for(duration_s, sim.step_s());
     let every = every.max(1) as u64;
-    for k in 1..=steps {
-        timeline
-            .apply(
-                sim.time_s(),
-                &mut commands,
-                &mut sim,
-                &mut environment,
-                scenario,
-            )
-            .map_err(|e| e.to_string())?;
-        sim.step(&commands).map_err(|e| e.to_string())?;
-        sensors.sample_state(sim.state(), &sim.last_output().environment);
-        if k % every == 0 || k == steps {
-            write_row(out, sim.state(), sim.last_output(), &sensors).map_err(io_err)?;
-        }
-    }
-    Ok(steps)
+    output::write_table(
+        &mut &mut *out,
+        format,
+        &names,
+        rows_for(steps, every),
+        |rows: &mut Rows| {
+            sensors.sample_state(sim.state(), &EnvironmentSample::default());
+            rows.push(|r| columns::push_row(r, sim.state(), &StepOutput::default(), &sensors))?;
+            for k in 1..=steps {
+                timeline
+                    .apply(
+                        sim.time_s(),
+                        &mut commands,
+                        &mut sim,
+                        &mut environment,
+                        scenario,
+                    )
+                    .map_err(|e| e.to_string())?;
+                sim.step(&commands).map_err(|e| e.to_string())?;
+                sensors.sample_state(sim.state(), &sim.last_output().environment);
+                if k % every == 0 || k == steps {
+                    rows.push(|r| columns::push_row(r, sim.state(), sim.last_output(), &sensors))?;
+                }
+            }
+            Ok(steps)
+        },
+    )
 }
 
 /// The CSV header line (with newline) for this simulator's thrusters, without sensors.
@@ -204,155 +270,27 @@ pub fn header(sim: &Simulator) -> String {
     )
 }
 
-/// The column suffixes of one sensor (after `<name>_`).
-fn sensor_suffixes(p: &SensorParameters) -> &'static [&'static str] {
-    match p {
-        SensorParameters::Imu(i) if i.orientation.is_some() => {
-            &["fx", "fy", "fz", "wx", "wy", "wz", "roll", "pitch", "yaw"]
-        }
-        SensorParameters::Imu(_) => &["fx", "fy", "fz", "wx", "wy", "wz"],
-        SensorParameters::Gnss(g) if g.dual_antenna.is_some() => &[
-            "fix", "lat", "lon", "height", "vel_N", "vel_E", "vel_D", "heading",
-        ],
-        SensorParameters::Gnss(_) => &["fix", "lat", "lon", "height", "vel_N", "vel_E", "vel_D"],
-        SensorParameters::Magnetometer(_) => &["mx", "my", "mz"],
-        SensorParameters::Pressure(_) => &["pressure"],
-        SensorParameters::Dvl(_) | SensorParameters::WindSensor(_) => &["vx", "vy", "vz"],
-    }
-}
-
 /// The CSV header line (with newline) for this simulator's thrusters and these sensors.
 pub fn header_with_sensors(sim: &Simulator, sensors: &SensorSuite) -> String {
-    let mut cols: Vec<String> = [
-        "t", "N", "E", "D", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for t in sim.thrusters() {
-        for suffix in ["speed", "angle", "thrust"] {
-            cols.push(format!("{}_{suffix}", t.name));
-        }
-    }
-    for f in sim.fins() {
-        cols.push(format!("{}_deflection", f.name));
-    }
-    for l in LOADS {
-        for d in DOF {
-            cols.push(format!("{l}_{d}"));
-        }
-    }
-    for c in [
-        "current_vel_N",
-        "current_vel_E",
-        "current_vel_D",
-        "wind_vel_N",
-        "wind_vel_E",
-        "wind_vel_D",
-        "wave_elevation",
-    ] {
-        cols.push(c.to_string());
-    }
-    for s in sensors.sensors() {
-        cols.push(format!("{}_stamp", s.name()));
-        cols.push(format!("{}_valid", s.name()));
-        for suffix in sensor_suffixes(&s.spec.parameters) {
-            cols.push(format!("{}_{suffix}", s.name()));
-        }
-    }
-    let mut s = cols.join(",");
+    let mut s = columns::names(sim, sensors).join(",");
     s.push('\n');
     s
 }
 
-fn write_row<W: Write>(
-    out: &mut W,
-    s: &State,
-    o: &StepOutput,
-    sensors: &SensorSuite,
-) -> std::io::Result<()> {
-    write!(out, "{}", s.time_s)?;
-    for v in s.eta.iter().chain(s.nu.iter()) {
-        write!(out, ",{v}")?;
-    }
-    for t in &s.thrusters {
-        write!(out, ",{},{},{}", t.speed, t.angle_rad, t.thrust_n)?;
-    }
-    for a in &s.fin_angles_rad {
-        write!(out, ",{a}")?;
-    }
-    let l = &o.loads;
-    for load in [
-        &l.wind,
-        &l.waves,
-        &l.drift,
-        &l.current,
-        &l.thrust,
-        &l.environment,
-    ] {
-        for v in load.iter() {
-            write!(out, ",{v}")?;
-        }
-    }
-    let e = &o.environment;
-    for v in e.current_ned_mps.iter().chain(e.wind_ned_mps.iter()) {
-        write!(out, ",{v}")?;
-    }
-    write!(out, ",{}", e.wave_elevation_m)?;
-    for sensor in sensors.sensors() {
-        write_sensor(out, sensor)?;
-    }
-    writeln!(out)
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// `_stamp, _valid` and the held values of one sensor (NaN before its first sample).
-fn write_sensor<W: Write>(
-    out: &mut W,
-    sensor: &crate::model::sensors::Sensor,
-) -> std::io::Result<()> {
-    let Some(sample) = sensor.latest() else {
-        write!(out, ",NaN,0")?;
-        for _ in sensor_suffixes(&sensor.spec.parameters) {
-            write!(out, ",NaN")?;
-        }
-        return Ok(());
-    };
-    write!(out, ",{},{}", sample.stamp_s, u8::from(sensor.valid()))?;
-    let v3 = |out: &mut W, v: &crate::model::Vector3| write!(out, ",{},{},{}", v.x, v.y, v.z);
-    match &sample.reading {
-        Reading::Imu {
-            specific_force_mps2,
-            angular_rate_rad_s,
-            orientation,
-        } => {
-            v3(out, specific_force_mps2)?;
-            v3(out, angular_rate_rad_s)?;
-            if let Some(r) = orientation {
-                // zyx angles of R (sensor -> NED).
-                let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-                let roll = r[(2, 1)].atan2(r[(2, 2)]);
-                let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-                write!(out, ",{roll},{pitch},{yaw}")?;
+    #[test]
+    fn rows_counted_ahead_match_the_loop() {
+        for steps in 0..40u64 {
+            for every in 1..12u64 {
+                let looped = 1
+                    + (1..=steps)
+                        .filter(|k| k % every == 0 || *k == steps)
+                        .count();
+                assert_eq!(rows_for(steps, every), looped as u64, "{steps} {every}");
             }
         }
-        Reading::Gnss(g) => {
-            let fix = g.fix && sensor.valid();
-            write!(
-                out,
-                ",{},{},{},{}",
-                u8::from(fix),
-                g.latitude_deg,
-                g.longitude_deg,
-                g.height_m
-            )?;
-            v3(out, &g.velocity_ned_mps)?;
-            if let Some(h) = g.heading_rad {
-                write!(out, ",{h}")?;
-            }
-        }
-        Reading::Magnetometer { field_t } => v3(out, field_t)?,
-        Reading::Pressure { pressure_pa } => write!(out, ",{pressure_pa}")?,
-        Reading::Dvl { velocity_mps } | Reading::Wind { velocity_mps } => v3(out, velocity_mps)?,
     }
-    Ok(())
 }

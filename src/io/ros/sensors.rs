@@ -280,29 +280,68 @@ pub fn mount_transforms<'a>(
         .collect()
 }
 
-/// Publish one delivered sample; returns the publications that failed.
-pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &str) -> u64 {
-    let mut fails = 0u64;
-    let mut failed = |e: bool| {
-        if e {
-            fails += 1;
+/// One message of a delivered sample.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SensorMessage {
+    Imu(Imu),
+    NavSatFix(NavSatFix),
+    TwistWithCovarianceStamped(TwistWithCovarianceStamped),
+    MagneticField(MagneticField),
+    FluidPressure(FluidPressure),
+    Vector3Stamped(Vector3Stamped),
+}
+
+impl SensorMessage {
+    /// `package/msg/Name`, as ros2 bag and MCAP write it.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            SensorMessage::Imu(_) => "sensor_msgs/msg/Imu",
+            SensorMessage::NavSatFix(_) => "sensor_msgs/msg/NavSatFix",
+            SensorMessage::TwistWithCovarianceStamped(_) => {
+                "geometry_msgs/msg/TwistWithCovarianceStamped"
+            }
+            SensorMessage::MagneticField(_) => "sensor_msgs/msg/MagneticField",
+            SensorMessage::FluidPressure(_) => "sensor_msgs/msg/FluidPressure",
+            SensorMessage::Vector3Stamped(_) => "geometry_msgs/msg/Vector3Stamped",
         }
-    };
+    }
+}
+
+impl Serialize for SensorMessage {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            SensorMessage::Imu(m) => m.serialize(s),
+            SensorMessage::NavSatFix(m) => m.serialize(s),
+            SensorMessage::TwistWithCovarianceStamped(m) => m.serialize(s),
+            SensorMessage::MagneticField(m) => m.serialize(s),
+            SensorMessage::FluidPressure(m) => m.serialize(s),
+            SensorMessage::Vector3Stamped(m) => m.serialize(s),
+        }
+    }
+}
+
+/// The messages of one delivered sample of the sensor with `frame_id` and `variances`,
+/// in publication order, each with the index of its topic in `topics`.
+pub fn messages(
+    frame_id: &str,
+    variances: [f64; 4],
+    p: &Pending,
+    frames: &Frames,
+    world_frame: &str,
+) -> Vec<(usize, SensorMessage)> {
     let header = Header {
         stamp: p.stamp,
-        frame_id: info.frame_id.clone(),
+        frame_id: frame_id.to_string(),
     };
-    let v = info.variances;
+    let v = variances;
     let enu = frames.convention == FrameConvention::EnuFlu;
-    match (&info.endpoint, &p.sample.reading) {
-        (
-            Endpoint::Imu(pub_),
-            Reading::Imu {
-                specific_force_mps2,
-                angular_rate_rad_s,
-                orientation,
-            },
-        ) => {
+    let mut out = Vec::with_capacity(3);
+    match &p.sample.reading {
+        Reading::Imu {
+            specific_force_mps2,
+            angular_rate_rad_s,
+            orientation,
+        } => {
             let (orientation, orientation_covariance) = match orientation {
                 Some(r) => {
                     let q =
@@ -320,8 +359,9 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                     (Quaternion::default(), c)
                 }
             };
-            failed(
-                pub_.publish(Imu {
+            out.push((
+                0,
+                SensorMessage::Imu(Imu {
                     header,
                     orientation,
                     orientation_covariance,
@@ -329,11 +369,10 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                     angular_velocity_covariance: diag3([v[1]; 3]),
                     linear_acceleration: frames.body_vec(specific_force_mps2),
                     linear_acceleration_covariance: diag3([v[0]; 3]),
-                })
-                .is_err(),
-            );
+                }),
+            ));
         }
-        (Endpoint::Gnss { fix, vel, heading }, Reading::Gnss(g)) => {
+        Reading::Gnss(g) => {
             let GnssReading {
                 fix: has_fix,
                 latitude_deg,
@@ -343,26 +382,29 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                 heading_rad,
             } = *g;
             let nan = f64::NAN;
-            let msg = NavSatFix {
-                header: header.clone(),
-                status: NavSatStatus {
-                    status: if has_fix { STATUS_FIX } else { STATUS_NO_FIX },
-                    service: SERVICE_GPS,
-                },
-                latitude: if has_fix { latitude_deg } else { nan },
-                longitude: if has_fix { longitude_deg } else { nan },
-                altitude: if has_fix { height_m } else { nan },
-                position_covariance: diag3([v[0], v[0], v[1]]),
-                position_covariance_type: COVARIANCE_TYPE_DIAGONAL_KNOWN,
-            };
-            failed(fix.publish(msg).is_err());
+            out.push((
+                0,
+                SensorMessage::NavSatFix(NavSatFix {
+                    header: header.clone(),
+                    status: NavSatStatus {
+                        status: if has_fix { STATUS_FIX } else { STATUS_NO_FIX },
+                        service: SERVICE_GPS,
+                    },
+                    latitude: if has_fix { latitude_deg } else { nan },
+                    longitude: if has_fix { longitude_deg } else { nan },
+                    altitude: if has_fix { height_m } else { nan },
+                    position_covariance: diag3([v[0], v[0], v[1]]),
+                    position_covariance_type: COVARIANCE_TYPE_DIAGONAL_KNOWN,
+                }),
+            ));
             if has_fix {
                 let mut cov = Covariance::default();
                 for i in 0..3 {
                     cov.0[i * 7] = v[2];
                 }
-                failed(
-                    vel.publish(TwistWithCovarianceStamped {
+                out.push((
+                    1,
+                    SensorMessage::TwistWithCovarianceStamped(TwistWithCovarianceStamped {
                         header: Header {
                             stamp: p.stamp,
                             frame_id: world_frame.to_string(),
@@ -374,10 +416,9 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                             },
                             covariance: cov,
                         },
-                    })
-                    .is_err(),
-                );
-                if let (Some(hp), Some(psi)) = (heading, heading_rad) {
+                    }),
+                ));
+                if let Some(psi) = heading_rad {
                     // Yaw about up from East (ENU) or about down from North (NED).
                     let yaw = if enu {
                         std::f64::consts::FRAC_PI_2 - psi
@@ -387,8 +428,9 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                     let (s, c) = (0.5 * yaw).sin_cos();
                     let mut absent = [0.0; 9];
                     absent[0] = -1.0;
-                    failed(
-                        hp.publish(Imu {
+                    out.push((
+                        2,
+                        SensorMessage::Imu(Imu {
                             header,
                             orientation: Quaternion {
                                 x: 0.0,
@@ -401,39 +443,35 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                             angular_velocity_covariance: absent,
                             linear_acceleration: Vector3::default(),
                             linear_acceleration_covariance: absent,
-                        })
-                        .is_err(),
-                    );
+                        }),
+                    ));
                 }
             }
         }
-        (Endpoint::Magnetometer(pub_), Reading::Magnetometer { field_t }) => {
-            failed(
-                pub_.publish(MagneticField {
-                    header,
-                    magnetic_field: frames.body_vec(field_t),
-                    magnetic_field_covariance: diag3([v[0]; 3]),
-                })
-                .is_err(),
-            );
-        }
-        (Endpoint::Pressure(pub_), Reading::Pressure { pressure_pa }) => {
-            failed(
-                pub_.publish(FluidPressure {
-                    header,
-                    fluid_pressure: *pressure_pa,
-                    variance: v[0],
-                })
-                .is_err(),
-            );
-        }
-        (Endpoint::Dvl(pub_), Reading::Dvl { velocity_mps }) => {
+        Reading::Magnetometer { field_t } => out.push((
+            0,
+            SensorMessage::MagneticField(MagneticField {
+                header,
+                magnetic_field: frames.body_vec(field_t),
+                magnetic_field_covariance: diag3([v[0]; 3]),
+            }),
+        )),
+        Reading::Pressure { pressure_pa } => out.push((
+            0,
+            SensorMessage::FluidPressure(FluidPressure {
+                header,
+                fluid_pressure: *pressure_pa,
+                variance: v[0],
+            }),
+        )),
+        Reading::Dvl { velocity_mps } => {
             let mut cov = Covariance::default();
             for i in 0..3 {
                 cov.0[i * 7] = v[0];
             }
-            failed(
-                pub_.publish(TwistWithCovarianceStamped {
+            out.push((
+                0,
+                SensorMessage::TwistWithCovarianceStamped(TwistWithCovarianceStamped {
                     header,
                     twist: TwistWithCovariance {
                         twist: Twist {
@@ -442,20 +480,46 @@ pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &st
                         },
                         covariance: cov,
                     },
-                })
-                .is_err(),
-            );
+                }),
+            ))
         }
-        (Endpoint::Wind(pub_), Reading::Wind { velocity_mps }) => {
-            failed(
-                pub_.publish(Vector3Stamped {
-                    header,
-                    vector: frames.body_vec(velocity_mps),
-                })
-                .is_err(),
-            );
-        }
-        _ => {}
+        Reading::Wind { velocity_mps } => out.push((
+            0,
+            SensorMessage::Vector3Stamped(Vector3Stamped {
+                header,
+                vector: frames.body_vec(velocity_mps),
+            }),
+        )),
+    }
+    out
+}
+
+/// Publish one delivered sample (the messages of `messages`); returns the publications
+/// that failed.
+pub fn publish(info: &SensorInfo, p: &Pending, frames: &Frames, world_frame: &str) -> u64 {
+    let mut fails = 0u64;
+    for (topic, m) in messages(&info.frame_id, info.variances, p, frames, world_frame) {
+        use SensorMessage as S;
+        let failed = match (&info.endpoint, topic, m) {
+            (Endpoint::Imu(x), 0, S::Imu(m)) => x.publish(m).is_err(),
+            (Endpoint::Gnss { fix, .. }, 0, S::NavSatFix(m)) => fix.publish(m).is_err(),
+            (Endpoint::Gnss { vel, .. }, 1, S::TwistWithCovarianceStamped(m)) => {
+                vel.publish(m).is_err()
+            }
+            (
+                Endpoint::Gnss {
+                    heading: Some(h), ..
+                },
+                2,
+                S::Imu(m),
+            ) => h.publish(m).is_err(),
+            (Endpoint::Magnetometer(x), 0, S::MagneticField(m)) => x.publish(m).is_err(),
+            (Endpoint::Pressure(x), 0, S::FluidPressure(m)) => x.publish(m).is_err(),
+            (Endpoint::Dvl(x), 0, S::TwistWithCovarianceStamped(m)) => x.publish(m).is_err(),
+            (Endpoint::Wind(x), 0, S::Vector3Stamped(m)) => x.publish(m).is_err(),
+            _ => false,
+        };
+        fails += u64::from(failed);
     }
     fails
 }

@@ -37,7 +37,10 @@ enum Op {
     F2(fn(f64, f64) -> f64),
 }
 
-const FUNCTIONS_1: [(&str, fn(f64) -> f64); 14] = [
+type Function1 = (&'static str, fn(f64) -> f64);
+type Function2 = (&'static str, fn(f64, f64) -> f64);
+
+const FUNCTIONS_1: [Function1; 14] = [
     ("sqrt", f64::sqrt),
     ("abs", f64::abs),
     ("sin", f64::sin),
@@ -53,7 +56,7 @@ const FUNCTIONS_1: [(&str, fn(f64) -> f64); 14] = [
     ("deg", f64::to_degrees),
     ("rad", f64::to_radians),
 ];
-const FUNCTIONS_2: [(&str, fn(f64, f64) -> f64); 4] = [
+const FUNCTIONS_2: [Function2; 4] = [
     ("atan2", f64::atan2),
     ("hypot", f64::hypot),
     ("min", f64::min),

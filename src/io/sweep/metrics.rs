@@ -223,7 +223,7 @@ impl<W: Write> MetricSink<W> {
             r.add(t, v);
         }
         if let Some(out) = &mut self.out {
-            if self.rows % self.every == 0 {
+            if self.rows.is_multiple_of(self.every) {
                 out.write_all(line)?;
                 self.held.clear();
             } else {

@@ -49,31 +49,42 @@ pub struct Report<'a> {
 
 impl Report<'_> {
     pub fn to_msg(&self) -> DiagnosticArray {
+        array(self.stamp, vec![self.status("simulation loop")])
+    }
+
+    /// This report as the status `<node>: <what>`: ERROR with a fault, WARN with a
+    /// warning, else OK "running".
+    pub fn status(&self, what: &str) -> DiagnosticStatus {
         let (level, message) = match (self.fault, &self.warn) {
             (Some(f), _) => (2u8, f.to_string()),
             (None, Some(w)) => (1u8, w.clone()),
             (None, None) => (0u8, "running".to_string()),
         };
-        DiagnosticArray {
-            header: Header {
-                stamp: self.stamp,
-                frame_id: String::new(),
-            },
-            status: vec![DiagnosticStatus {
-                level,
-                name: format!("{}: simulation loop", self.node.trim_start_matches('/')),
-                message,
-                hardware_id: "vessel-sim".into(),
-                values: self
-                    .values
-                    .iter()
-                    .map(|(k, v)| KeyValue {
-                        key: k.to_string(),
-                        value: v.clone(),
-                    })
-                    .collect(),
-            }],
+        DiagnosticStatus {
+            level,
+            name: format!("{}: {what}", self.node.trim_start_matches('/')),
+            message,
+            hardware_id: "vessel-sim".into(),
+            values: self
+                .values
+                .iter()
+                .map(|(k, v)| KeyValue {
+                    key: k.to_string(),
+                    value: v.clone(),
+                })
+                .collect(),
         }
+    }
+}
+
+/// One /diagnostics message of several statuses.
+pub fn array(stamp: Time, status: Vec<DiagnosticStatus>) -> DiagnosticArray {
+    DiagnosticArray {
+        header: Header {
+            stamp,
+            frame_id: String::new(),
+        },
+        status,
     }
 }
 

@@ -107,3 +107,113 @@ pub struct WaveSurface<'a> {
     pub north_m: f64,
     pub east_m: f64,
 }
+
+/// The ROS commands one craft holds over a tick, as the loop read them from its inbox
+/// (see `SimHost::step` for what the flags mean).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HeldCommands {
+    pub commands: Commands,
+    pub speed_set: Vec<bool>,
+    pub angle_set: Vec<bool>,
+    pub fin_set: Vec<bool>,
+}
+
+/// What the loop drives: one or several craft in one sea, stepped together. Per-craft
+/// questions take the craft's index (0..craft_count, the scenario's order).
+pub trait WorldHost: Send {
+    /// Fixed step, s.
+    fn step_s(&self) -> f64;
+    fn craft_count(&self) -> usize;
+    /// Advance every craft one tick with its ROS commands `held[i]`; `faults[i]` is set to
+    /// the craft's fault (it was held at its last finite pose at rest), or None.
+    fn step(&mut self, held: &[HeldCommands], faults: &mut [Option<SimError>]);
+    /// The whole world back to its initial state (see `SimHost::reset`).
+    fn reset(&mut self) -> Result<(), String>;
+    /// One craft back to its initial state, or to pose `eta` (NED, m and rad) at rest.
+    fn reset_craft(&mut self, i: usize, eta: Option<crate::model::Vector6>) -> Result<(), String>;
+    fn parameters(&self) -> Vec<(String, ParameterValue)>;
+    fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String>;
+    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
+        self.set_parameters(&[(name.to_string(), value.clone())])
+    }
+    fn parameters_generation(&self) -> u64;
+
+    fn state(&self, i: usize) -> &State;
+    fn output(&self, i: usize) -> &StepOutput;
+    fn thrusters(&self, i: usize) -> Vec<ThrusterInfo>;
+    fn fins(&self, i: usize) -> Vec<FinInfo>;
+    fn command_limits(&self, i: usize) -> super::commands::CommandLimits;
+    fn sensors(&self, i: usize) -> Option<(&crate::model::sensors::SensorSuite, &[String], u32)>;
+    fn vessel_config(&self, i: usize) -> Option<&crate::config::vessel::VesselConfig>;
+    fn wave_surface(&self, i: usize) -> Option<WaveSurface<'_>>;
+    fn sample_position_ned_m(&self, i: usize) -> [f64; 2];
+}
+
+/// A world of the one craft a `SimHost` simulates.
+pub struct SingleHost(pub Box<dyn SimHost>);
+
+impl WorldHost for SingleHost {
+    fn step_s(&self) -> f64 {
+        self.0.step_s()
+    }
+    fn craft_count(&self) -> usize {
+        1
+    }
+    fn step(&mut self, held: &[HeldCommands], faults: &mut [Option<SimError>]) {
+        let h = &held[0];
+        faults[0] = self
+            .0
+            .step(&h.commands, &h.speed_set, &h.angle_set, &h.fin_set)
+            .err();
+    }
+    fn reset(&mut self) -> Result<(), String> {
+        self.0.reset()
+    }
+    fn reset_craft(&mut self, _i: usize, eta: Option<crate::model::Vector6>) -> Result<(), String> {
+        match eta {
+            None => self.0.reset(),
+            Some(_) => {
+                Err("placing the craft at a pose needs a fleet scenario (`vessels:`)".into())
+            }
+        }
+    }
+    fn parameters(&self) -> Vec<(String, ParameterValue)> {
+        self.0.parameters()
+    }
+    fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String> {
+        self.0.set_parameters(list)
+    }
+    fn set_parameter(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
+        self.0.set_parameter(name, value)
+    }
+    fn parameters_generation(&self) -> u64 {
+        self.0.parameters_generation()
+    }
+    fn state(&self, _i: usize) -> &State {
+        self.0.state()
+    }
+    fn output(&self, _i: usize) -> &StepOutput {
+        self.0.output()
+    }
+    fn thrusters(&self, _i: usize) -> Vec<ThrusterInfo> {
+        self.0.thrusters()
+    }
+    fn fins(&self, _i: usize) -> Vec<FinInfo> {
+        self.0.fins()
+    }
+    fn command_limits(&self, _i: usize) -> super::commands::CommandLimits {
+        self.0.command_limits()
+    }
+    fn sensors(&self, _i: usize) -> Option<(&crate::model::sensors::SensorSuite, &[String], u32)> {
+        self.0.sensors()
+    }
+    fn vessel_config(&self, _i: usize) -> Option<&crate::config::vessel::VesselConfig> {
+        self.0.vessel_config()
+    }
+    fn wave_surface(&self, _i: usize) -> Option<WaveSurface<'_>> {
+        self.0.wave_surface()
+    }
+    fn sample_position_ned_m(&self, _i: usize) -> [f64; 2] {
+        self.0.sample_position_ned_m()
+    }
+}

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use super::args::{resolve_params, RosArgs};
 use super::host::SimHost;
-use super::node::{Mode, NodeSettings, Plan};
+use super::plan::{Mode, NodeSettings, Plan};
 use super::sim_host::ScenarioHost;
 use crate::config::scenario::{Mode as ScenarioMode, Scenario};
 use crate::config::ConfigError;

@@ -29,9 +29,9 @@ use ros2_client::{Message, Node, Publisher, QosProfile};
 use serde::{Deserialize, Serialize};
 
 use super::frames::Frames;
-use super::host::{SimHost, ThrusterInfo};
+use super::host::{SimHost, ThrusterInfo, WaveSurface};
 use super::messages::{Header, Point, Pose, RosMsg, Time, Vector3};
-use super::node::FrameIds;
+use super::plan::FrameIds;
 use super::robot_description::{hull, hull_length_m};
 use super::topics::Names;
 use crate::config::ros::FrameConvention;
@@ -571,13 +571,31 @@ impl MarkerFeed {
 
     /// After tick `tick` (stamped `stamp`): on a marker tick, copy what the frame needs.
     pub fn after_tick(&mut self, host: &dyn SimHost, tick: u64, stamp: Time) {
+        self.after_tick_of(
+            host.state(),
+            host.output(),
+            host.wave_surface(),
+            tick,
+            stamp,
+        );
+    }
+
+    /// `after_tick` for one craft of a world: its state, the step's output, its sea.
+    pub fn after_tick_of(
+        &mut self,
+        state: &State,
+        output: &StepOutput,
+        wave_surface: Option<WaveSurface<'_>>,
+        tick: u64,
+        stamp: Time,
+    ) {
         if !tick.is_multiple_of(self.every_ticks) {
             return;
         }
         if self.pending.len() == TRACK_POINTS {
             self.pending.remove(0);
         }
-        let eta = &host.state().eta;
+        let eta = &state.eta;
         self.pending.push(V3::new(eta[0], eta[1], 0.0));
         let now = Instant::now();
         if self
@@ -589,9 +607,9 @@ impl MarkerFeed {
         self.last_wall = Some(now);
         let snapshot = Box::new(Snapshot {
             stamp,
-            state: host.state().clone(),
-            output: host.output().clone(),
-            sea: host.wave_surface().map(|w| Sea {
+            state: state.clone(),
+            output: output.clone(),
+            sea: wave_surface.map(|w| Sea {
                 field: w.field.clone(),
                 ramp: w.ramp,
                 time_s: w.time_s,

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use super::frames::Frames;
 use super::host::{FinInfo, ThrusterInfo};
 use super::messages::{Quaternion, RosMsg, TransformStamped, Vector3};
-use super::node::FrameIds;
+use super::plan::FrameIds;
 use crate::config::ros::FrameConvention;
 use crate::config::vessel::VesselConfig;
 use crate::model::Vector3 as V3;

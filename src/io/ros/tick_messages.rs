@@ -18,7 +18,7 @@ use serde::Serialize;
 use super::frames::{q_enu_from_ned, q_frd_from_flu, to_msg_q, Frames};
 use super::host::{FinInfo, ThrusterInfo};
 use super::messages::*;
-use super::node::FrameIds;
+use super::plan::FrameIds;
 use crate::config::ros::FrameConvention;
 use crate::model::sensors::Mounting;
 use crate::model::simulator::{State, StepOutput};
@@ -209,30 +209,43 @@ impl TickMessages {
         if !self.publish_tf {
             return None;
         }
+        let mut transforms = vec![self.static_world_transform(stamp)];
+        transforms.extend(self.static_body_transforms(stamp));
+        Some(TFMessage { transforms })
+    }
+
+    /// world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
+    /// Shared by every craft of a world.
+    pub fn static_world_transform(&self, stamp: Time) -> TransformStamped {
+        TransformStamped {
+            header: Header {
+                stamp,
+                frame_id: self.ids.world.clone(),
+            },
+            child_frame_id: self.ids.world_companion.clone(),
+            transform: Transform {
+                translation: Vector3::default(),
+                rotation: to_msg_q(&q_enu_from_ned()),
+            },
+        }
+    }
+
+    /// This craft's static frames: body -> the other body, each fixed thruster, each
+    /// sensor.
+    pub fn static_body_transforms(&self, stamp: Time) -> Vec<TransformStamped> {
         let f = &self.ids;
         let header = |frame: &str| Header {
             stamp,
             frame_id: frame.to_string(),
         };
-        let mut transforms = vec![
-            TransformStamped {
-                header: header(&f.world),
-                child_frame_id: f.world_companion.clone(),
-                // world -> world_ned (or back): the same half-turn about (1,1,0)/sqrt2 both ways.
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_enu_from_ned()),
-                },
+        let mut transforms = vec![TransformStamped {
+            header: header(&f.body),
+            child_frame_id: f.body_companion.clone(),
+            transform: Transform {
+                translation: Vector3::default(),
+                rotation: to_msg_q(&q_frd_from_flu()),
             },
-            TransformStamped {
-                header: header(&f.body),
-                child_frame_id: f.body_companion.clone(),
-                transform: Transform {
-                    translation: Vector3::default(),
-                    rotation: to_msg_q(&q_frd_from_flu()),
-                },
-            },
-        ];
+        }];
         // Azimuth thrusters turn: their frames go on /tf with each state instead.
         for t in self.thrusters.iter().filter(|t| !t.azimuth) {
             transforms.push(TransformStamped {
@@ -250,7 +263,7 @@ impl TickMessages {
             &f.body,
             stamp,
         ));
-        Some(TFMessage { transforms })
+        transforms
     }
 
     /// The state messages of the tick stamped `stamp`: the state `s` reached, the step's

@@ -2,8 +2,11 @@
 
 use ros2_client::{
     qos::{Durability, History, Reliability, WhenFull},
-    QosProfile,
+    Name, Node, Publisher, QosProfile,
 };
+use serde::Serialize;
+
+use super::messages::RosMsg;
 
 /// rclcpp's default: reliable, volatile, keep-last 10. `wait` is what a publisher does
 /// when the reliable send window is full: the real-time loop must not block (`None`:
@@ -88,6 +91,30 @@ impl Names {
             .map(|(_, t)| t.clone())
             .unwrap_or(full)
     }
+}
+
+pub fn topic_name(s: &str) -> Result<Name, String> {
+    Name::parse(s).map_err(|e| format!("bad topic name {s}: {e:?}"))
+}
+
+/// A publisher on `name` (resolved in `names`' namespace and remaps); its full name goes
+/// into `published`, for the exit linger's check for remote readers.
+pub fn publisher<M: RosMsg + Serialize>(
+    node: &mut Node,
+    names: &Names,
+    name: &str,
+    qos: &QosProfile,
+    published: &mut Vec<String>,
+) -> Result<Publisher<M>, String> {
+    let full = names.resolve(name);
+    let t = node
+        .create_topic(&topic_name(&full)?, M::type_name(), qos)
+        .map_err(|e| format!("topic {name}: {e:?}"))?;
+    let p = node
+        .create_publisher(&t, None)
+        .map_err(|e| format!("publisher {name}: {e:?}"))?;
+    published.push(full);
+    Ok(p)
 }
 
 #[cfg(test)]

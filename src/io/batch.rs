@@ -162,11 +162,18 @@ pub fn main(args: &[String]) -> Result<(), String> {
             )
         })?;
     let format = a.resolved_format();
+    // The bag's metadata names its file.
+    let file_name = a
+        .out
+        .as_deref()
+        .and_then(|p| Path::new(p).file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "stdout.mcap".into());
     let write = |w: &mut dyn Write| -> Result<(), String> {
         match format {
             Format::Csv => run_table(&scenario, duration, a.every, TableFormat::Csv, w).map(|_| ()),
             Format::Npy => run_table(&scenario, duration, a.every, TableFormat::Npy, w).map(|_| ()),
-            Format::Mcap => write_bag(&scenario, duration, w),
+            Format::Mcap => write_bag(&scenario, duration, &file_name, w),
         }
     };
     match &a.out {
@@ -186,13 +193,17 @@ pub fn main(args: &[String]) -> Result<(), String> {
 }
 
 #[cfg(feature = "ros")]
-fn write_bag(scenario: &Scenario, duration_s: f64, out: &mut dyn Write) -> Result<(), String> {
-    let _ = (scenario, duration_s, out);
-    Err("TEMP".into())
+fn write_bag(
+    scenario: &Scenario,
+    duration_s: f64,
+    file_name: &str,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    crate::io::output::recorder::run(scenario, duration_s, file_name, out).map(|_| ())
 }
 
 #[cfg(not(feature = "ros"))]
-fn write_bag(_: &Scenario, _: f64, _: &mut dyn Write) -> Result<(), String> {
+fn write_bag(_: &Scenario, _: f64, _: &str, _: &mut dyn Write) -> Result<(), String> {
     Err("MCAP output needs the `ros` feature (its message types)".into())
 }
 

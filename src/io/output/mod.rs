@@ -11,6 +11,8 @@ pub mod columns;
 pub mod csv;
 pub mod mcap;
 pub mod npy;
+#[cfg(feature = "ros")]
+pub mod recorder;
 
 use std::io::Write;
 

@@ -1,0 +1,256 @@
+//! What the node publishes, written to a rosbag2 MCAP file instead of (or besides) DDS:
+//! /clock, each craft's state topics, one /tf for all craft, /tf_static, and the sensor
+//! messages, built by the node's own code (`ros::tick_messages`, `ros::sensors::messages`)
+//! and composed as its publisher thread composes them. `vessel-sim batch --out x.mcap`
+//! drives it with the node's tick loop; the node can record its own publications.
+
+use std::io::Write;
+
+use super::bag::{BagWriter, Qos};
+use crate::config::scenario::Scenario;
+use crate::io::ros::args::RosArgs;
+use crate::io::ros::frames::Frames;
+use crate::io::ros::host::SimHost;
+use crate::io::ros::messages::{TFMessage, Time};
+use crate::io::ros::plan::{Mode, NodeSettings, Plan};
+use crate::io::ros::sensors::{self, DelayLine, Pending};
+use crate::io::ros::sim_host::ScenarioHost;
+use crate::io::ros::tick_messages::{TickMessages, CLOCK, TF, TF_STATIC};
+use crate::io::ros::topics::Names;
+use crate::model::simulator::{Commands, State, StepOutput};
+
+/// One sensor's frame, variances and absolute topics (in `sensors::topics` order).
+#[derive(Clone, Debug)]
+pub struct SensorTopics {
+    pub frame_id: String,
+    pub variances: [f64; 4],
+    pub topics: Vec<String>,
+}
+
+/// One craft as the node publishes it: its names, message builder and sensors.
+pub struct CraftTopics {
+    pub names: Names,
+    pub messages: TickMessages,
+    pub sensors: Vec<SensorTopics>,
+}
+
+/// The node's publications going into a bag.
+pub struct Recorder<W: Write> {
+    bag: BagWriter<W>,
+    crafts: Vec<CraftTopics>,
+}
+
+impl<W: Write> Recorder<W> {
+    /// `file_name`: the bag file's name, for its metadata.
+    pub fn new(out: W, file_name: &str, crafts: Vec<CraftTopics>) -> Result<Self, String> {
+        if crafts.is_empty() {
+            return Err("nothing to record: no craft".into());
+        }
+        Ok(Self {
+            bag: BagWriter::new(out, file_name)?,
+            crafts,
+        })
+    }
+
+    /// A node-wide topic (/clock, /tf, /tf_static) after the node's remaps.
+    fn node_topic(&self, name: &str) -> String {
+        self.crafts[0].names.resolve(name)
+    }
+
+    /// /tf_static: the world's companion once, then every craft's static frames.
+    pub fn record_static(&mut self, stamp: Time) -> Result<(), String> {
+        if !self.crafts[0].messages.publish_tf {
+            return Ok(());
+        }
+        let mut transforms = vec![self.crafts[0].messages.static_world_transform(stamp)];
+        for c in &self.crafts {
+            transforms.extend(c.messages.static_body_transforms(stamp));
+        }
+        let topic = self.node_topic(TF_STATIC);
+        self.bag.write(
+            &topic,
+            "tf2_msgs/msg/TFMessage",
+            Qos::Latched,
+            stamp.to_nanos(),
+            &TFMessage { transforms },
+        )
+    }
+
+    /// /clock, each craft's state topics, then one /tf with every craft's frames.
+    pub fn record_state(
+        &mut self,
+        stamp: Time,
+        crafts: &[(State, StepOutput, [f64; 2])],
+    ) -> Result<(), String> {
+        let t = stamp.to_nanos();
+        let clock = self.node_topic(CLOCK);
+        let mut tf: Option<TFMessage> = None;
+        let mut first = true;
+        for (c, (s, out, sampled_at)) in self.crafts.iter().zip(crafts) {
+            let m = c.messages.state(stamp, s, out, *sampled_at);
+            for item in m.iter() {
+                if item.topic == CLOCK {
+                    if first {
+                        self.bag
+                            .write(&clock, item.type_name, Qos::Default, t, &item.message)?;
+                    }
+                } else if item.topic != TF {
+                    let topic = c.names.resolve(item.topic);
+                    self.bag
+                        .write(&topic, item.type_name, Qos::Default, t, &item.message)?;
+                }
+            }
+            first = false;
+            if let Some(x) = m.tf {
+                match &mut tf {
+                    None => tf = Some(x),
+                    Some(all) => all.transforms.extend(x.transforms),
+                }
+            }
+        }
+        if let Some(msg) = tf {
+            let topic = self.node_topic(TF);
+            self.bag
+                .write(&topic, "tf2_msgs/msg/TFMessage", Qos::Default, t, &msg)?;
+        }
+        Ok(())
+    }
+
+    /// The messages of craft `craft`'s samples delivered at this tick.
+    pub fn record_sensors(&mut self, craft: usize, list: &[Pending]) -> Result<(), String> {
+        let Some(c) = self.crafts.get(craft) else {
+            return Ok(());
+        };
+        for p in list {
+            let Some(s) = c.sensors.get(p.index) else {
+                continue;
+            };
+            let msgs = sensors::messages(
+                &s.frame_id,
+                s.variances,
+                p,
+                &c.messages.frames,
+                &c.messages.ids.world,
+            );
+            for (i, m) in msgs {
+                let Some(topic) = s.topics.get(i) else {
+                    continue;
+                };
+                self.bag
+                    .write(topic, m.type_name(), Qos::Default, p.stamp.to_nanos(), &m)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes the bag's index and footer; returns the output.
+    pub fn finish(self) -> Result<W, String> {
+        self.bag.finish()
+    }
+}
+
+/// The node's view of a scenario's one craft: names, frames and sensor topics as
+/// `vessel-sim run` would have them without ROS arguments.
+pub fn craft_of(host: &ScenarioHost, scenario: &Scenario) -> Result<(CraftTopics, u64), String> {
+    let settings = NodeSettings {
+        ros: scenario.ros.clone(),
+        args: RosArgs::default(),
+        mode: Mode::AsFastAsPossible,
+        rate_hz: scenario.simulation.rate_hz,
+        duration_s: None,
+        realtime_priority: None,
+    };
+    let plan = Plan::new(&settings)?;
+    Ok((
+        craft_topics(host, &plan.names, &plan, &settings),
+        plan.publish_every,
+    ))
+}
+
+/// The craft's topics under `names` (its namespace and remaps) and the plan's frames.
+pub fn craft_topics(
+    host: &dyn SimHost,
+    names: &Names,
+    plan: &Plan,
+    settings: &NodeSettings,
+) -> CraftTopics {
+    let frames = Frames::new(settings.ros.frames);
+    let mut sensor_topics = Vec::new();
+    let mut mounts = Vec::new();
+    if let Some((suite, bases, _)) = host.sensors() {
+        for (s, base) in suite.sensors().iter().zip(bases) {
+            let frame_id = sensors::frame_id(&plan.frames.prefix, s.name(), settings.ros.frames);
+            mounts.push((frame_id.clone(), s.spec.mounting));
+            sensor_topics.push(SensorTopics {
+                frame_id,
+                variances: s.variances(),
+                topics: sensors::topics(&s.spec.parameters, base)
+                    .iter()
+                    .map(|t| names.resolve(t))
+                    .collect(),
+            });
+        }
+    }
+    CraftTopics {
+        names: names.clone(),
+        messages: TickMessages::new(
+            frames,
+            plan.frames.clone(),
+            host.thrusters(),
+            host.fins(),
+            settings.ros.publish_tf,
+            mounts,
+        ),
+        sensors: sensor_topics,
+    }
+}
+
+/// `vessel-sim batch --out x.mcap`: the scenario's craft under its own commands and
+/// timeline (no controller), tick by tick as the node runs it, its publications at the
+/// publish rate written to `out`, stamped from t = 0.
+pub fn run(
+    scenario: &Scenario,
+    duration_s: f64,
+    file_name: &str,
+    out: &mut dyn Write,
+) -> Result<u64, String> {
+    let mut host = ScenarioHost::new(scenario.clone()).map_err(|e| e.to_string())?;
+    let (craft, publish_every) = craft_of(&host, scenario)?;
+    let mut rec = Recorder::new(out, file_name, vec![craft])?;
+    let step_s = host.step_s();
+    let step_ns = (step_s * 1e9).round() as i64;
+    let ticks = (duration_s / step_s).round() as u64;
+    let substeps = host.sensors().map(|s| s.2).unwrap_or(1);
+    let mut delay = DelayLine::new(host.sensors().map(|s| s.0), substeps);
+    let snapshot = |h: &ScenarioHost| {
+        vec![(
+            h.state().clone(),
+            h.output().clone(),
+            h.sample_position_ned_m(),
+        )]
+    };
+    rec.record_static(Time::from_nanos(0))?;
+    rec.record_state(Time::from_nanos(0), &snapshot(&host))?;
+    // No controller: no ROS command, the scenario's commands and timeline alone.
+    let n = host.thrusters().len();
+    let f = host.fins().len();
+    let none = Commands {
+        tau_body: crate::model::Vector6::zeros(),
+        thruster_speed: vec![0.0; n],
+        thruster_angle_rad: vec![0.0; n],
+        fin_angle_rad: vec![0.0; f],
+    };
+    let (unset, unset_fins) = (vec![false; n], vec![false; f]);
+    for tick in 1..=ticks {
+        host.step(&none, &unset, &unset, &unset_fins)
+            .map_err(|e| format!("at tick {tick}: {e}"))?;
+        let stamp = Time::from_nanos(tick as i64 * step_ns);
+        let due = delay.advance(host.sensors().map(|s| s.0), tick, stamp);
+        rec.record_sensors(0, &due)?;
+        if tick % publish_every == 0 {
+            rec.record_state(stamp, &snapshot(&host))?;
+        }
+    }
+    rec.finish()?;
+    Ok(ticks)
+}

@@ -366,28 +366,33 @@ pub fn main(args: &[String]) -> Result<i32, String> {
     let sweep = Sweep::from_file(&a.file).map_err(|e| e.to_string())?;
     let ids = selected_ids(&sweep, &a)?;
     if a.list {
-        let mut out = std::io::stdout().lock();
-        let mut header = vec!["run".to_string()];
-        header.extend(sweep.parameter_columns());
-        writeln!(
-            out,
-            "{}",
-            header
-                .iter()
-                .map(|c| csv_cell(c))
-                .collect::<Vec<_>>()
-                .join(",")
-        )
-        .map_err(|e| e.to_string())?;
-        for id in ids {
-            let p = sweep.plan(id);
-            let cells: Vec<String> = std::iter::once(id.to_string())
-                .chain(p.parameters.iter().map(|(_, v)| csv_cell(&cell(v))))
-                .collect();
-            writeln!(out, "{}", cells.join(",")).map_err(|e| e.to_string())?;
-        }
-        return Ok(0);
+        return match list(&sweep, &ids) {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(0),
+            r => r.map(|()| 0).map_err(|e| e.to_string()),
+        };
     }
+    run_main(&a, &sweep, &ids)
+}
+
+/// `--list`: the runs' ids and parameters, as the summary's first columns.
+fn list(sweep: &Sweep, ids: &[usize]) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    let mut header = vec!["run".to_string()];
+    header.extend(sweep.parameter_columns());
+    let header: Vec<String> = header.iter().map(|c| csv_cell(c)).collect();
+    writeln!(out, "{}", header.join(","))?;
+    for &id in ids {
+        let p = sweep.plan(id);
+        let cells: Vec<String> = std::iter::once(id.to_string())
+            .chain(p.parameters.iter().map(|(_, v)| csv_cell(&cell(v))))
+            .collect();
+        writeln!(out, "{}", cells.join(","))?;
+    }
+    Ok(())
+}
+
+/// Run the selected runs, write the summary.
+fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> {
     let dir = a.out.clone().unwrap_or_else(|| {
         let stem = a
             .file

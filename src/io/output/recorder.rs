@@ -19,12 +19,14 @@ use crate::io::ros::tick_messages::{TickMessages, CLOCK, TF, TF_STATIC};
 use crate::io::ros::topics::Names;
 use crate::model::simulator::{Commands, State, StepOutput};
 
-/// One sensor's frame, variances and absolute topics (in `sensors::topics` order).
+/// One sensor's frame, variances, absolute topics (in `sensors::topics` order) and its
+/// latency on the node's clock (whole ticks, as `sensors::DelayLine` delivers).
 #[derive(Clone, Debug)]
 pub struct SensorTopics {
     pub frame_id: String,
     pub variances: [f64; 4],
     pub topics: Vec<String>,
+    pub latency_ns: i64,
 }
 
 /// One craft as the node publishes it: its names, message builder and sensors.
@@ -116,7 +118,9 @@ impl<W: Write> Recorder<W> {
         Ok(())
     }
 
-    /// The messages of craft `craft`'s samples delivered at this tick.
+    /// The messages of craft `craft`'s samples delivered at this tick, logged at their
+    /// delivery (their stamp, the measurement's time, plus the latency), as a recorder on
+    /// the simulation clock receives them.
     pub fn record_sensors(&mut self, craft: usize, list: &[Pending]) -> Result<(), String> {
         let Some(c) = self.crafts.get(craft) else {
             return Ok(());
@@ -136,8 +140,9 @@ impl<W: Write> Recorder<W> {
                 let Some(topic) = s.topics.get(i) else {
                     continue;
                 };
+                let delivered = p.stamp.to_nanos() + s.latency_ns;
                 self.bag
-                    .write(topic, m.type_name(), Qos::Default, p.stamp.to_nanos(), &m)?;
+                    .write(topic, m.type_name(), Qos::Default, delivered, &m)?;
             }
         }
         Ok(())
@@ -177,7 +182,8 @@ pub fn craft_topics(
     let frames = Frames::new(settings.ros.frames);
     let mut sensor_topics = Vec::new();
     let mut mounts = Vec::new();
-    if let Some((suite, bases, _)) = host.sensors() {
+    let tick_ns = (host.step_s() * 1e9).round() as i64;
+    if let Some((suite, bases, substeps)) = host.sensors() {
         for (s, base) in suite.sensors().iter().zip(bases) {
             let frame_id = sensors::frame_id(&plan.frames.prefix, s.name(), settings.ros.frames);
             mounts.push((frame_id.clone(), s.spec.mounting));
@@ -188,6 +194,7 @@ pub fn craft_topics(
                     .iter()
                     .map(|t| names.resolve(t))
                     .collect(),
+                latency_ns: (s.spec.latency_steps / u64::from(substeps.max(1))) as i64 * tick_ns,
             });
         }
     }

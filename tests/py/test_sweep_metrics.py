@@ -1,6 +1,7 @@
 """`vessel-sim sweep` open loop: every metric of the summary table against the same metric
 computed by numpy from the run's own CSV (every row), for a sweep over seeds and sea states
-of the default scenario (Otter, waves, wind, current). No DDS."""
+of the default scenario (Otter, waves, wind, current); the same sweep with `.npy` tables gives
+the same summary and tables equal to the CSVs to the last bit. No DDS."""
 import csv
 import math
 import subprocess
@@ -97,3 +98,24 @@ def test_summary_metrics_equal_numpys_over_each_runs_csv(tmp_path):
     # The sea states differ where they should: the higher sea rolls the craft more.
     roll = {(r["environment.waves.hs_m"], r["seed"]): float(r["max_abs_roll_deg"]) for r in rows}
     assert roll[("2.0", "1")] > roll[("0.5", "1")] and roll[("2.0", "2")] > roll[("0.5", "2")]
+
+    # The same sweep writing .npy tables: the same summary, each table the CSV's to the bit.
+    sweep_npy = tmp_path / "sweep_npy.yaml"
+    sweep_npy.write_text(SWEEP + "format: npy\nevery: 7\n")
+    out_npy = tmp_path / "out_npy"
+    subprocess.run([str(sim_binary()), "sweep", str(sweep_npy), "--out", str(out_npy), "--quiet"], check=True,
+                   timeout=300)
+    assert (out_npy / "summary.csv").read_text() == (out / "summary.csv").read_text()
+    for r in rows:
+        path = out / f"run-{int(r['run']):06d}.csv"
+        columns = path.open().readline().strip().split(",")
+        data = np.loadtxt(path, delimiter=",", skiprows=1)
+        table = np.load(out_npy / f"run-{int(r['run']):06d}.npy")
+        assert list(table.dtype.names) == columns
+        # every 7th step, t = 0 and the last: 2001 rows -> 0, 7, ..., 1995, 2000.
+        keep = sorted(set(range(0, data.shape[0], 7)) | {data.shape[0] - 1})
+        assert table.shape == (len(keep),)
+        for i, name in enumerate(columns):
+            a, b = table[name], data[keep, i]
+            same = (a.view(np.uint64) == b.view(np.uint64)) | (np.isnan(a) & np.isnan(b))
+            assert same.all(), name

@@ -120,7 +120,7 @@ pub fn run(sweep: &Sweep, cl: &ClosedLoop, plan: &RunPlan, dir: &Path, domain: u
     };
     let mut sim_cmd = Command::new(exe);
     sim_cmd.arg("run").arg(&scenario).arg("--csv").arg(&csv);
-    if cl.bag {
+    if sweep.bag {
         sim_cmd.arg("--record").arg(run_file(dir, plan.id, ".mcap"));
     }
     sim_cmd

@@ -1,10 +1,11 @@
 //! Metrics over the rows of one run (max, min, mean, RMS, final value, integral over time,
 //! time to settle, each of a column or an expression, optionally of its absolute value and
-//! within a time window), computed from the run's CSV as it is written.
+//! within a time window), computed from a run's table as it is written or from its CSV.
 
 use std::io::{self, Write};
 
 use super::expr::Expr;
+use crate::io::output::{csv, npy};
 
 /// How the rows of one expression become one number.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -129,156 +130,273 @@ pub fn compile(specs: &[MetricSpec], columns: &[String]) -> Result<Vec<Expr>, (u
         .collect()
 }
 
-/// A `Write` that takes a run's CSV (a header line, then rows), computes the metrics over
-/// every row, and passes the header and every `every`-th row (the first and the last
-/// always) on to `out` (if any): the file `vessel-sim batch --every N` would write.
-pub struct MetricSink<W: Write> {
-    out: Option<W>,
-    every: u64,
-    specs: Vec<MetricSpec>,
+/// The metrics of one run, fed row by row.
+pub struct Metrics {
     running: Vec<Running>,
-    /// Which columns a metric reads (the others are not parsed).
-    needed: Vec<bool>,
     t_column: usize,
-    partial: Vec<u8>,
-    header: bool,
-    rows: u64,
-    /// The latest row when it was not passed on (written by `finish` if it is the last).
-    held: Vec<u8>,
-    row: Vec<f64>,
     stack: Vec<f64>,
+}
+
+impl Metrics {
+    /// Compiled against a table's column names; `Err` names the metric.
+    pub fn new(specs: &[MetricSpec], columns: &[String]) -> Result<Self, String> {
+        let exprs =
+            compile(specs, columns).map_err(|(i, e)| format!("metrics.{}: {e}", specs[i].name))?;
+        let t_column = columns
+            .iter()
+            .position(|c| c == "t")
+            .ok_or("the table has no column `t`")?;
+        Ok(Self {
+            running: exprs
+                .into_iter()
+                .zip(specs.iter().cloned())
+                .map(|(e, s)| Running::new(e, s))
+                .collect(),
+            t_column,
+            stack: Vec::new(),
+        })
+    }
+
+    /// The columns any metric reads, `t` included.
+    fn needed(&self, ncols: usize) -> Vec<bool> {
+        let mut needed = vec![false; ncols];
+        needed[self.t_column] = true;
+        for r in &self.running {
+            for i in r.expr.columns_read() {
+                needed[i] = true;
+            }
+        }
+        needed
+    }
+
+    pub fn add_row(&mut self, row: &[f64]) {
+        let t = row[self.t_column];
+        for r in &mut self.running {
+            let v = r.expr.eval(row, &mut self.stack);
+            r.add(t, v);
+        }
+    }
+
+    /// The values, in the order of the specs.
+    pub fn values(&self) -> Vec<f64> {
+        self.running.iter().map(Running::value).collect()
+    }
 }
 
 fn invalid(msg: String) -> io::Error {
     io::Error::new(io::ErrorKind::InvalidData, msg)
 }
 
-impl<W: Write> MetricSink<W> {
-    pub fn new(out: Option<W>, every: usize, specs: &[MetricSpec]) -> Self {
+/// The format of a run's table in the output folder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TableOut {
+    Csv,
+    Npy,
+}
+
+/// A `Write` that takes a run's table as `.npy` bytes (`crate::io::output::npy`: a header,
+/// then one record of little-endian float64 per row), every step of the run, computes the
+/// metrics over every row, and writes the header and every `every`-th row (the first and the
+/// last always) to `out` as CSV or `.npy`: what `vessel-sim batch --every N` writes.
+pub struct TableSink<W: Write> {
+    out: Option<(W, TableOut)>,
+    every: u64,
+    specs: Vec<MetricSpec>,
+    metrics: Option<Metrics>,
+    /// The header's bytes until it is complete, then a partial record.
+    pending: Vec<u8>,
+    ncols: usize,
+    /// Records in the input (the header's shape).
+    rows_in: u64,
+    rows: u64,
+    row: Vec<f64>,
+    bytes: Vec<u8>,
+}
+
+impl<W: Write> TableSink<W> {
+    pub fn new(out: Option<(W, TableOut)>, every: usize, specs: &[MetricSpec]) -> Self {
         Self {
             out,
             every: every.max(1) as u64,
             specs: specs.to_vec(),
-            running: Vec::new(),
-            needed: Vec::new(),
-            t_column: 0,
-            partial: Vec::new(),
-            header: false,
+            metrics: None,
+            pending: Vec::new(),
+            ncols: 0,
+            rows_in: 0,
             rows: 0,
-            held: Vec::new(),
             row: Vec::new(),
-            stack: Vec::new(),
+            bytes: Vec::new(),
         }
     }
 
-    fn line(&mut self, line: &[u8]) -> io::Result<()> {
-        let text = std::str::from_utf8(line).map_err(|e| invalid(format!("CSV not UTF-8: {e}")))?;
-        let text = text.trim_end_matches(['\n', '\r']);
-        if !self.header {
-            self.header = true;
-            let columns: Vec<String> = text.split(',').map(str::to_string).collect();
-            let exprs = compile(&self.specs, &columns)
-                .map_err(|(i, e)| invalid(format!("metrics.{}: {e}", self.specs[i].name)))?;
-            self.t_column = columns
-                .iter()
-                .position(|c| c == "t")
-                .ok_or_else(|| invalid("the CSV has no column `t`".into()))?;
-            self.needed = vec![false; columns.len()];
-            self.needed[self.t_column] = true;
-            for e in &exprs {
-                for i in e.columns_read() {
-                    self.needed[i] = true;
+    /// Parse the `.npy` header once `pending` holds it; Ok(false): not yet complete.
+    fn header(&mut self) -> io::Result<bool> {
+        let p = &self.pending;
+        if p.len() < 12 {
+            return Ok(false);
+        }
+        if &p[..6] != b"\x93NUMPY" {
+            return Err(invalid("the table is not .npy".into()));
+        }
+        let (start, len) = match p[6] {
+            1 => (10, u16::from_le_bytes([p[8], p[9]]) as usize),
+            _ => (12, u32::from_le_bytes([p[8], p[9], p[10], p[11]]) as usize),
+        };
+        if p.len() < start + len {
+            return Ok(false);
+        }
+        let dict = std::str::from_utf8(&p[start..start + len])
+            .map_err(|e| invalid(format!(".npy header: {e}")))?;
+        let (names, rows) = parse_npy_dict(dict)
+            .ok_or_else(|| invalid(format!(".npy header not understood: {dict}")))?;
+        self.ncols = names.len();
+        self.rows_in = rows;
+        self.row = vec![0.0; self.ncols];
+        self.metrics = Some(Metrics::new(&self.specs, &names).map_err(invalid)?);
+        if let Some((out, format)) = &mut self.out {
+            // t = 0, every `every`-th step, the last.
+            let steps = rows.saturating_sub(1);
+            let rows_out = 1 + steps / self.every + u64::from(steps % self.every != 0);
+            match format {
+                TableOut::Csv => csv::push_header(&mut self.bytes, &names),
+                TableOut::Npy => self.bytes = npy::header(&names, rows_out),
+            }
+            out.write_all(&self.bytes)?;
+            self.bytes.clear();
+        }
+        self.pending.drain(..start + len);
+        Ok(true)
+    }
+
+    fn record(&mut self, record: &[u8]) -> io::Result<()> {
+        for (v, b) in self.row.iter_mut().zip(record.chunks_exact(8)) {
+            *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
+        }
+        if let Some(m) = &mut self.metrics {
+            m.add_row(&self.row);
+        }
+        let last = self.rows + 1 == self.rows_in;
+        if let Some((out, format)) = &mut self.out {
+            if self.rows.is_multiple_of(self.every) || last {
+                match format {
+                    TableOut::Csv => {
+                        csv::push_rows(&mut self.bytes, &self.row, self.ncols);
+                        out.write_all(&self.bytes)?;
+                        self.bytes.clear();
+                    }
+                    TableOut::Npy => out.write_all(record)?,
                 }
-            }
-            self.row = vec![f64::NAN; columns.len()];
-            self.running = exprs
-                .into_iter()
-                .zip(self.specs.iter().cloned())
-                .map(|(e, s)| Running::new(e, s))
-                .collect();
-            if let Some(out) = &mut self.out {
-                out.write_all(line)?;
-            }
-            return Ok(());
-        }
-        let mut n = 0;
-        for (i, field) in text.split(',').enumerate() {
-            if i < self.needed.len() && self.needed[i] {
-                self.row[i] = field.parse().map_err(|_| {
-                    invalid(format!("row {}: `{field}` is not a number", self.rows + 1))
-                })?;
-            }
-            n = i + 1;
-        }
-        if n != self.row.len() {
-            return Err(invalid(format!(
-                "row {}: {n} fields, the header has {}",
-                self.rows + 1,
-                self.row.len()
-            )));
-        }
-        let t = self.row[self.t_column];
-        for r in &mut self.running {
-            let v = r.expr.eval(&self.row, &mut self.stack);
-            r.add(t, v);
-        }
-        if let Some(out) = &mut self.out {
-            if self.rows.is_multiple_of(self.every) {
-                out.write_all(line)?;
-                self.held.clear();
-            } else {
-                self.held.clear();
-                self.held.extend_from_slice(line);
             }
         }
         self.rows += 1;
         Ok(())
     }
 
-    /// Pass on the last row if it was held back, flush, and give the metrics' values (in
-    /// the order of the specs) and the writer.
+    /// Flush and give the metrics' values (in the order of the specs) and the writer.
     pub fn finish(mut self) -> io::Result<(Vec<f64>, Option<W>)> {
-        if !self.partial.is_empty() {
-            let line = std::mem::take(&mut self.partial);
-            self.line(&line)?;
+        let Some(m) = &self.metrics else {
+            return Err(invalid("the run wrote no table header".into()));
+        };
+        if !self.pending.is_empty() || self.rows != self.rows_in {
+            return Err(invalid(format!(
+                "{} of {} rows and {} bytes more",
+                self.rows,
+                self.rows_in,
+                self.pending.len()
+            )));
         }
-        if let Some(out) = &mut self.out {
-            out.write_all(&self.held)?;
+        let values = m.values();
+        if let Some((out, _)) = &mut self.out {
             out.flush()?;
         }
-        if !self.header {
-            return Err(invalid("the run wrote no CSV header".into()));
-        }
-        Ok((self.running.iter().map(Running::value).collect(), self.out))
-    }
-
-    /// Rows seen so far.
-    pub fn rows(&self) -> u64 {
-        self.rows
+        Ok((values, self.out.map(|(w, _)| w)))
     }
 }
 
-impl<W: Write> Write for MetricSink<W> {
-    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        let mut rest = buf;
-        while let Some(i) = rest.iter().position(|&b| b == b'\n') {
-            if self.partial.is_empty() {
-                self.line(&rest[..=i])?;
-            } else {
-                self.partial.extend_from_slice(&rest[..=i]);
-                let line = std::mem::take(&mut self.partial);
-                self.line(&line)?;
+/// The column names and the row count of a `.npy` header of float64 fields.
+fn parse_npy_dict(dict: &str) -> Option<(Vec<String>, u64)> {
+    let descr = &dict[dict.find("'descr': [")? + 10..];
+    let mut names = Vec::new();
+    let mut rest = descr;
+    // ('name', '<f8'), ... ] with \' and \\ escaped in the names.
+    while let Some(i) = rest.find("('") {
+        let mut name = String::new();
+        let mut chars = rest[i + 2..].char_indices();
+        let end = loop {
+            match chars.next()? {
+                (_, '\\') => name.push(chars.next()?.1),
+                (j, '\'') => break i + 2 + j,
+                (_, c) => name.push(c),
             }
-            rest = &rest[i + 1..];
+        };
+        let after = &rest[end + 1..];
+        if !after.trim_start().starts_with(", '<f8')") {
+            return None;
         }
-        self.partial.extend_from_slice(rest);
+        names.push(name);
+        rest = &after[after.find(')')? + 1..];
+        if rest.trim_start().starts_with(']') {
+            break;
+        }
+    }
+    let shape = &dict[dict.find("'shape': (")? + 10..];
+    let rows = shape[..shape.find(',')?].trim().parse().ok()?;
+    Some((names, rows))
+}
+
+impl<W: Write> Write for TableSink<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.pending.extend_from_slice(buf);
+        if self.metrics.is_none() && !self.header()? {
+            return Ok(buf.len());
+        }
+        let size = self.ncols * 8;
+        if size == 0 {
+            return Ok(buf.len());
+        }
+        let whole = self.pending.len() / size * size;
+        let pending = std::mem::take(&mut self.pending);
+        for record in pending[..whole].chunks_exact(size) {
+            self.record(record)?;
+        }
+        self.pending = pending[whole..].to_vec();
         Ok(buf.len())
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.out {
-            Some(o) => o.flush(),
+            Some((o, _)) => o.flush(),
             None => Ok(()),
         }
     }
+}
+
+/// The metrics of a CSV table (a header line, then rows; a node's `--csv`).
+pub fn metrics_of_csv<R: io::BufRead>(specs: &[MetricSpec], input: R) -> io::Result<Vec<f64>> {
+    let mut lines = input.lines();
+    let header = lines
+        .next()
+        .ok_or_else(|| invalid("empty: no CSV header".into()))??;
+    let columns: Vec<String> = header.split(',').map(str::to_string).collect();
+    let mut metrics = Metrics::new(specs, &columns).map_err(invalid)?;
+    let needed = metrics.needed(columns.len());
+    let mut row = vec![f64::NAN; columns.len()];
+    for (k, line) in lines.enumerate() {
+        let line = line?;
+        let mut n = 0;
+        for (i, field) in line.split(',').enumerate() {
+            if needed.get(i) == Some(&true) {
+                row[i] = field
+                    .parse()
+                    .map_err(|_| invalid(format!("row {}: `{field}` is not a number", k + 1)))?;
+            }
+            n = i + 1;
+        }
+        if n != columns.len() {
+            // A run stopped mid-row (killed): the rows before it count.
+            break;
+        }
+        metrics.add_row(&row);
+    }
+    Ok(metrics.values())
 }

@@ -28,7 +28,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use metrics::MetricSink;
+use crate::io::output::TableFormat;
+use metrics::{TableOut, TableSink};
 use spec::{cell, RunPlan, Sweep};
 
 pub const USAGE: &str = "\
@@ -139,58 +140,92 @@ pub fn run_file(dir: &Path, id: usize, suffix: &str) -> PathBuf {
     dir.join(format!("run-{id:06}{suffix}"))
 }
 
-/// Open loop: the batch run of the run's scenario, its CSV to `dir`, its metrics.
+/// Open loop: the batch run of the run's scenario (its table as `.npy`, every step, through
+/// the metrics; every `every`-th row to `dir` as CSV or `.npy`), the bag if asked, the metrics.
 pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
     let n = sweep.metrics.len();
+    let fail = |detail: String| Outcome::failed("failed", detail, n);
     let (text, scenario) = match sweep.scenario_for(plan) {
         Ok(v) => v,
-        Err(e) => return Outcome::failed("failed", e, n),
+        Err(e) => return fail(e),
     };
     let yaml = run_file(dir, plan.id, ".yaml");
     if let Err(e) = std::fs::write(&yaml, &text) {
-        return Outcome::failed("failed", format!("cannot write {}: {e}", yaml.display()), n);
+        return fail(format!("cannot write {}: {e}", yaml.display()));
     }
     let duration = scenario.simulation.duration_s.unwrap_or(0.0);
-    let path = run_file(dir, plan.id, ".csv");
-    let file = match std::fs::File::create(&path) {
-        Ok(f) => f,
-        Err(e) => {
-            return Outcome::failed(
-                "failed",
-                format!("cannot create {}: {e}", path.display()),
-                n,
-            )
+    let out = match sweep.format {
+        None => None,
+        Some(format) => {
+            let path = run_file(
+                dir,
+                plan.id,
+                if format == TableOut::Csv {
+                    ".csv"
+                } else {
+                    ".npy"
+                },
+            );
+            match std::fs::File::create(&path) {
+                Ok(f) => Some((std::io::BufWriter::with_capacity(1 << 16, f), format)),
+                Err(e) => return fail(format!("cannot create {}: {e}", path.display())),
+            }
         }
     };
-    let mut sink = MetricSink::new(
-        Some(std::io::BufWriter::with_capacity(1 << 16, file)),
-        sweep.every,
-        &sweep.metrics,
-    );
-    // Every step goes through the metrics; the sink writes every `every`-th.
-    if let Err(e) = crate::io::batch::run(&scenario, duration, 1, &mut sink) {
-        return Outcome::failed("failed", e, n);
+    let mut sink = TableSink::new(out, sweep.every, &sweep.metrics);
+    if let Err(e) = crate::io::batch::run_table(&scenario, duration, 1, TableFormat::Npy, &mut sink)
+    {
+        return fail(e);
     }
-    match sink.finish() {
-        Ok((metrics, _)) => Outcome {
-            status: "ok",
-            detail: String::new(),
-            metrics,
-        },
-        Err(e) => Outcome::failed("failed", format!("{}: {e}", path.display()), n),
+    let metrics = match sink.finish() {
+        Ok((metrics, _)) => metrics,
+        Err(e) => return fail(format!("run {}: {e}", plan.id)),
+    };
+    if sweep.bag {
+        if let Err(e) = write_bag(&scenario, duration, &run_file(dir, plan.id, ".mcap")) {
+            return fail(e);
+        }
     }
+    Outcome {
+        status: "ok",
+        detail: String::new(),
+        metrics,
+    }
+}
+
+/// `vessel-sim batch --out run-ID.mcap` of the run's scenario.
+#[cfg(feature = "ros")]
+fn write_bag(
+    scenario: &crate::config::scenario::Scenario,
+    duration_s: f64,
+    path: &Path,
+) -> Result<(), String> {
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    crate::io::output::recorder::run(scenario, duration_s, &name, &mut w)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    w.flush().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(not(feature = "ros"))]
+fn write_bag(_: &crate::config::scenario::Scenario, _: f64, _: &Path) -> Result<(), String> {
+    Err("bags need the `ros` feature (their message types)".into())
 }
 
 /// Metrics of a run's CSV file (a closed loop's, written by the node).
 pub fn metrics_of_file(sweep: &Sweep, path: &Path) -> Result<Vec<f64>, String> {
-    let mut file =
+    let file =
         std::fs::File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let mut sink: MetricSink<std::io::Sink> = MetricSink::new(None, 1, &sweep.metrics);
-    std::io::copy(&mut file, &mut sink).map_err(|e| format!("{}: {e}", path.display()))?;
-    let (values, _) = sink
-        .finish()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(values)
+    metrics::metrics_of_csv(
+        &sweep.metrics,
+        std::io::BufReader::with_capacity(1 << 16, file),
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// A CSV cell: quoted when it holds a comma, a quote or a line break (as one line).
@@ -422,13 +457,13 @@ fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> 
             dir.display()
         );
     }
-    let results = run_all(&sweep, &ids, jobs, &dir, a.quiet);
+    let results = run_all(sweep, ids, jobs, &dir, a.quiet);
     let name = match a.shard {
         Some((i, n)) => format!("summary-{i}-of-{n}.csv"),
         None => "summary.csv".into(),
     };
     let summary = dir.join(name);
-    let mut text = summary_header(&sweep);
+    let mut text = summary_header(sweep);
     text.push('\n');
     for (plan, o) in &results {
         text.push_str(&summary_row(plan, o));

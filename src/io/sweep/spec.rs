@@ -6,6 +6,8 @@
 //! seed: 1                         # the sweep's seed: the random draws of every run
 //! duration_s: 60                  # else the scenario's simulation.duration_s
 //! every: 10                       # write every N-th row of a run (metrics see every row)
+//! format: csv                     # a run's table: csv | npy | none (open loop)
+//! bag: false                      # also a rosbag2 MCAP file per run (run-ID.mcap)
 //! seeds: 20                       # simulation.seed 1..=20; or a list [3, 7], or "1..=20"
 //! set:                            # the same change in every run
 //!   simulation.rate_hz: 50
@@ -25,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 use serde_yaml::{Mapping, Value};
 
-use super::metrics::{Aggregate, MetricSpec, AGGREGATES};
+use super::metrics::{Aggregate, MetricSpec, TableOut, AGGREGATES};
 use crate::config::error::parse_yaml;
 use crate::config::scenario::{Scenario, DEFAULT_SCENARIO};
 use crate::config::ConfigError;
@@ -164,8 +166,8 @@ pub struct Draw {
 ///   timeout_s: 120          # wall clock per run; then both are killed (status timeout)
 ///   domain_ids: 1..=100     # ROS_DOMAIN_IDs, one per parallel run (caps --jobs); or a list
 ///   sim_args: []            # more arguments for `vessel-sim run SCENARIO` (e.g. --ros-args ...)
-///   bag: false              # the node records run-ID.mcap (--record)
 /// ```
+/// With the top-level `bag: true` the node records run-ID.mcap (`--record`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosedLoop {
     /// Run by `sh -c` in the sweep's working directory, with ROS_DOMAIN_ID, VESSEL_SIM_RUN,
@@ -174,7 +176,6 @@ pub struct ClosedLoop {
     pub timeout_s: f64,
     pub domain_ids: Vec<u32>,
     pub sim_args: Vec<String>,
-    pub bag: bool,
 }
 
 /// The base scenario of a sweep.
@@ -195,6 +196,11 @@ pub struct Sweep {
     pub seed: u64,
     pub duration_s: Option<f64>,
     pub every: usize,
+    /// A run's table in the output folder (open loop); None: none written.
+    pub format: Option<TableOut>,
+    /// A rosbag2 MCAP file per run: open loop by `vessel-sim batch --out x.mcap`'s recorder,
+    /// closed loop by the node's `--record`.
+    pub bag: bool,
     pub set: Vec<(String, Vec<Segment>, Value)>,
     /// In the file's order, the seeds (if any) last: the last axis varies fastest.
     pub axes: Vec<Axis>,
@@ -246,11 +252,13 @@ pub fn locate(text: &str, keys: &[&str]) -> Option<usize> {
     found
 }
 
-const TOP_KEYS: [&str; 10] = [
+const TOP_KEYS: [&str; 12] = [
     "scenario",
     "seed",
     "duration_s",
     "every",
+    "format",
+    "bag",
     "seeds",
     "set",
     "axes",
@@ -366,6 +374,27 @@ impl Sweep {
         };
         let seed = unsigned("seed", 0)?.unwrap_or(1);
         let every = unsigned("every", 1)?.unwrap_or(1) as usize;
+        let format = match get("format").map(|v| (v, v.as_str())) {
+            None | Some((_, Some("csv"))) => Some(TableOut::Csv),
+            Some((_, Some("npy"))) => Some(TableOut::Npy),
+            Some((_, Some("none"))) => None,
+            Some((v, _)) => {
+                return Err(err(
+                    &["format"],
+                    format!("expected csv, npy or none, got {}", cell(v)),
+                ))
+            }
+        };
+        let bag = match get("bag") {
+            None => false,
+            Some(Value::Bool(b)) => *b,
+            Some(v) => {
+                return Err(err(
+                    &["bag"],
+                    format!("expected true or false, got {}", cell(v)),
+                ))
+            }
+        };
         let duration_s = match get("duration_s") {
             None => None,
             Some(v) => Some(
@@ -510,6 +539,8 @@ impl Sweep {
             seed,
             duration_s,
             every,
+            format,
+            bag,
             set,
             axes,
             draws,
@@ -892,7 +923,7 @@ fn closed_loop(v: &Value) -> Result<ClosedLoop, (&'static str, String)> {
             "expected a mapping with controller: COMMAND".into(),
         ));
     };
-    const KEYS: [&str; 5] = ["controller", "timeout_s", "domain_ids", "sim_args", "bag"];
+    const KEYS: [&str; 4] = ["controller", "timeout_s", "domain_ids", "sim_args"];
     for k in m.keys() {
         if !KEYS.contains(&k.as_str().unwrap_or("")) {
             return Err((
@@ -938,16 +969,11 @@ fn closed_loop(v: &Value) -> Result<ClosedLoop, (&'static str, String)> {
         Some(Value::Sequence(s)) => s.iter().map(cell).collect(),
         Some(_) => return Err(("sim_args", "expected a list of arguments".into())),
     };
-    let bag = match get("bag") {
-        None => false,
-        Some(Value::Bool(b)) => *b,
-        Some(_) => return Err(("bag", "expected true or false".into())),
-    };
+
     Ok(ClosedLoop {
         controller,
         timeout_s,
         domain_ids,
         sim_args,
-        bag,
     })
 }

@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use vessel_sim::io::ros::{args, launch, node};
 
 const USAGE: &str = "\
-usage: vessel-sim [run] [SCENARIO.yaml] [--csv FILE] [--ros-args ...]   run the ROS 2 node (default scenario if none; --csv: the batch columns every tick)
+usage: vessel-sim [run] [SCENARIO.yaml] [--csv FILE] [--record FILE.mcap] [--ros-args ...]   run the ROS 2 node (default scenario if none; --csv: the batch columns every tick)
        vessel-sim check SCENARIO.yaml [--ros-args ...]     validate a scenario and print what would run
-       vessel-sim batch ...                                headless run to CSV
+       vessel-sim batch ...                                headless run to CSV, .npy or MCAP
        vessel-sim sweep SWEEP.yaml ... | sweep merge ...    Monte Carlo sweeps (open or closed loop) and their summary
        vessel-sim vessel clarke83 --length-m L --beam-m B --draft-m T --block-coefficient Cb [--speed-mps U] [--name N] [--out FILE]
                                                            a vessel file for a ship from its main dimensions
@@ -76,6 +76,20 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
             return 2;
         }
     };
+    // `--record FILE.mcap`: what the node publishes, into a rosbag2 MCAP file as well.
+    if let Some(i) = rest.iter().position(|a| a == "--record") {
+        let Some(file) = rest.get(i + 1).cloned() else {
+            eprintln!("vessel-sim: --record needs a file\n{USAGE}");
+            return 2;
+        };
+        rest.drain(i..=i + 1);
+        if !check {
+            if let Err(e) = vessel_sim::io::output::recorder::record_node_to(file.as_ref()) {
+                eprintln!("vessel-sim: {e}");
+                return 2;
+            }
+        }
+    }
     if rest.iter().any(|a| a == "-h" || a == "--help") {
         println!("{USAGE}");
         return 0;
@@ -89,6 +103,10 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
         return 2;
     }
     let path = rest.first().map(PathBuf::from);
+    // A scenario with `vessels:`: the fleet in one node.
+    if let Some(p) = path.as_deref().filter(|p| launch::is_fleet(p)) {
+        return launch::run_fleet(p, ros_args, check, csv.is_some());
+    }
     let loaded = match launch::load(path.as_deref(), ros_args) {
         Ok(l) => l,
         Err(e) => {

@@ -147,6 +147,19 @@ pub trait WorldHost: Send {
     fn vessel_config(&self, i: usize) -> Option<&crate::config::vessel::VesselConfig>;
     fn wave_surface(&self, i: usize) -> Option<WaveSurface<'_>>;
     fn sample_position_ned_m(&self, i: usize) -> [f64; 2];
+    /// Every pair of hulls at the end of the last step (empty with one craft).
+    fn encounters(&self) -> &[crate::model::world::Encounter] {
+        &[]
+    }
+    /// Overlaps of craft `i` with other hulls begun since the start.
+    fn overlap_count(&self, _i: usize) -> u64 {
+        0
+    }
+    /// Index into `encounters()` of craft `i`'s most critical pair (smallest clearance at
+    /// the closest point of approach).
+    fn nearest(&self, _i: usize) -> Option<usize> {
+        None
+    }
 }
 
 /// A world of the one craft a `SimHost` simulates.

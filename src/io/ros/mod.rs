@@ -5,6 +5,7 @@
 pub mod args;
 pub mod commands;
 pub mod diagnostics;
+pub mod fleet_host;
 pub mod frames;
 pub mod host;
 pub mod launch;

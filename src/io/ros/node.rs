@@ -206,6 +206,7 @@ pub fn run_world(
         realtime: String::new(),
         held: vec![Default::default(); n],
         faults: vec![None; n],
+        overlaps_seen: Vec::new(),
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())

@@ -199,50 +199,15 @@ impl SimHost for ScenarioHost {
     }
 
     fn thrusters(&self) -> Vec<ThrusterInfo> {
-        self.sim
-            .thrusters()
-            .iter()
-            .map(|t| ThrusterInfo {
-                name: t.name.clone(),
-                azimuth: matches!(t.orientation, Orientation::Azimuth { .. }),
-                position_frd_m: t.position_m,
-                direction_frd: match &t.orientation {
-                    Orientation::Fixed { direction } => *direction,
-                    Orientation::Azimuth { .. } => Vector3::new(1.0, 0.0, 0.0),
-                },
-                max_thrust_n: t
-                    .curve
-                    .thrust_n(t.speed_max)
-                    .abs()
-                    .max(t.curve.thrust_n(t.speed_min).abs()),
-            })
-            .collect()
+        thruster_infos(&self.sim)
     }
 
     fn command_limits(&self) -> CommandLimits {
-        CommandLimits {
-            tau_max: self.scenario.vessel.tau_max,
-            speed_range: self
-                .sim
-                .thrusters()
-                .iter()
-                .map(|t| (t.speed_min, t.speed_max))
-                .collect(),
-            fin_max_rad: self.sim.fins().iter().map(|f| f.max_angle_rad).collect(),
-        }
+        command_limits(&self.sim, self.scenario.vessel.tau_max)
     }
 
     fn fins(&self) -> Vec<FinInfo> {
-        self.sim
-            .fins()
-            .iter()
-            .map(|f| FinInfo {
-                name: f.name.clone(),
-                max_angle_rad: f.max_angle_rad,
-                position_frd_m: f.position_m,
-                turn_axis_frd: Vector3::x().cross(&f.lift_direction).normalize(),
-            })
-            .collect()
+        fin_infos(&self.sim)
     }
 
     fn parameters(&self) -> Vec<(String, ParameterValue)> {
@@ -319,14 +284,61 @@ impl SimHost for ScenarioHost {
     }
 }
 
+/// What the node needs to know of a simulator's thrusters.
+pub fn thruster_infos(sim: &Simulator) -> Vec<ThrusterInfo> {
+    sim.thrusters()
+        .iter()
+        .map(|t| ThrusterInfo {
+            name: t.name.clone(),
+            azimuth: matches!(t.orientation, Orientation::Azimuth { .. }),
+            position_frd_m: t.position_m,
+            direction_frd: match &t.orientation {
+                Orientation::Fixed { direction } => *direction,
+                Orientation::Azimuth { .. } => Vector3::new(1.0, 0.0, 0.0),
+            },
+            max_thrust_n: t
+                .curve
+                .thrust_n(t.speed_max)
+                .abs()
+                .max(t.curve.thrust_n(t.speed_min).abs()),
+        })
+        .collect()
+}
+
+/// What ROS commands to `sim` are saturated to.
+pub fn command_limits(sim: &Simulator, tau_max: crate::model::Vector6) -> CommandLimits {
+    CommandLimits {
+        tau_max,
+        speed_range: sim
+            .thrusters()
+            .iter()
+            .map(|t| (t.speed_min, t.speed_max))
+            .collect(),
+        fin_max_rad: sim.fins().iter().map(|f| f.max_angle_rad).collect(),
+    }
+}
+
+/// What the node needs to know of a simulator's fins.
+pub fn fin_infos(sim: &Simulator) -> Vec<FinInfo> {
+    sim.fins()
+        .iter()
+        .map(|f| FinInfo {
+            name: f.name.clone(),
+            max_angle_rad: f.max_angle_rad,
+            position_frd_m: f.position_m,
+            turn_axis_frd: Vector3::x().cross(&f.lift_direction).normalize(),
+        })
+        .collect()
+}
+
 /// Each actuator's ROS command where ROS has commanded it (`ros_set`), else the scenario's.
-fn blend(out: &mut [f64], ros: &[f64], scenario: &[f64], ros_set: &[bool]) {
+pub(super) fn blend(out: &mut [f64], ros: &[f64], scenario: &[f64], ros_set: &[bool]) {
     for (i, o) in out.iter_mut().enumerate() {
         *o = if ros_set[i] { ros[i] } else { scenario[i] };
     }
 }
 
-fn to_ros(v: EnvParam) -> ParameterValue {
+pub(super) fn to_ros(v: EnvParam) -> ParameterValue {
     match v {
         EnvParam::Float(x) => ParameterValue::Double(x),
         EnvParam::Integer(i) => ParameterValue::Integer(i),
@@ -335,7 +347,7 @@ fn to_ros(v: EnvParam) -> ParameterValue {
     }
 }
 
-fn from_ros(v: &ParameterValue) -> Option<EnvParam> {
+pub(super) fn from_ros(v: &ParameterValue) -> Option<EnvParam> {
     Some(match v {
         ParameterValue::Double(x) => EnvParam::Float(*x),
         ParameterValue::Integer(i) => EnvParam::Integer(*i),

@@ -38,6 +38,8 @@ pub struct LoopView<'a> {
     pub publish_failures: u64,
     pub max_publish_us: f64,
     pub realtime_priority: &'a str,
+    /// A fleet's values of the whole: hull overlaps, the smallest clearance.
+    pub fleet: Vec<(&'static str, String)>,
 }
 
 /// What one craft adds: the values of its sensors' drops and its encounters, if any.
@@ -107,6 +109,7 @@ pub fn report(stats: &mut Stats, view: &LoopView<'_>, crafts: &[CraftView<'_>]) 
     let mut values = head;
     values.push(("vessels", crafts.len().to_string()));
     values.extend(tail);
+    values.extend(view.fleet.iter().cloned());
     let tripped = crafts.iter().filter(|c| c.inlets.watchdog.tripped).count();
     let overlapping = crafts.iter().filter(|c| c.overlapping).count();
     let warn = match (tripped, overlapping) {

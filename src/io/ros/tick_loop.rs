@@ -42,6 +42,8 @@ pub struct Loop {
     /// with the fleet: no allocation per tick).
     pub held: Vec<HeldCommands>,
     pub faults: Vec<Option<SimError>>,
+    /// Overlap onsets of each pair of hulls already logged.
+    pub overlaps_seen: Vec<u64>,
 }
 
 /// The loop's fixed time base: step length and the stamp of tick 0.
@@ -344,6 +346,7 @@ impl Loop {
             }
         }
         stats.max_step_us = stats.max_step_us.max(t_step.elapsed().as_secs_f64() * 1e6);
+        self.log_overlaps();
         r.tick += 1;
         stats.ticks += 1;
         self.now_ns = tb.epoch_ns + r.tick as i64 * tb.step_ns;
@@ -383,6 +386,25 @@ impl Loop {
                     );
                 }
             }
+        }
+    }
+
+    /// Log each overlap of two hulls as it begins (the World counts them; no contact
+    /// forces are modelled).
+    fn log_overlaps(&mut self) {
+        let e = self.host.encounters();
+        if self.overlaps_seen.len() != e.len() {
+            self.overlaps_seen = e.iter().map(|e| e.overlaps).collect();
+            return;
+        }
+        for (seen, e) in self.overlaps_seen.iter_mut().zip(e) {
+            if e.overlaps > *seen {
+                warn!(
+                    "hulls of {} and {} overlap (centres {:.2} m apart); no contact forces are modelled",
+                    self.vessels[e.a].name, self.vessels[e.b].name, e.distance_m
+                );
+            }
+            *seen = e.overlaps;
         }
     }
 
@@ -465,6 +487,48 @@ impl Loop {
         self.out.send(OutMsg::State(stamp, Box::new(crafts)));
     }
 
+    /// Craft `k`'s most critical pair of hulls (smallest clearance at the closest point of
+    /// approach, both keeping their velocity over ground), for /diagnostics.
+    fn encounter_values(&self, k: usize) -> Vec<(&'static str, String)> {
+        let Some(e) = self
+            .host
+            .nearest(k)
+            .and_then(|e| self.host.encounters().get(e))
+        else {
+            return Vec::new();
+        };
+        let other = if e.a == k { e.b } else { e.a };
+        vec![
+            ("nearest_vessel", self.vessels[other].name.clone()),
+            ("distance_m", format!("{:.3}", e.distance_m)),
+            ("clearance_m", format!("{:.3}", e.clearance_m)),
+            ("cpa_time_s", format!("{:.3}", e.t_cpa_s)),
+            ("cpa_distance_m", format!("{:.3}", e.d_cpa_m)),
+            ("cpa_clearance_m", format!("{:.3}", e.cpa_clearance_m)),
+            ("overlapping", e.overlapping.to_string()),
+            ("overlaps", self.host.overlap_count(k).to_string()),
+        ]
+    }
+
+    /// Hull overlaps begun since the start (every pair) and the smallest clearance now.
+    fn fleet_values(&self) -> Vec<(&'static str, String)> {
+        let e = self.host.encounters();
+        if e.is_empty() {
+            return Vec::new();
+        }
+        let min = e
+            .iter()
+            .map(|e| e.clearance_m)
+            .fold(f64::INFINITY, f64::min);
+        vec![
+            (
+                "hull_overlaps",
+                e.iter().map(|e| e.overlaps).sum::<u64>().to_string(),
+            ),
+            ("min_clearance_m", format!("{min:.3}")),
+        ]
+    }
+
     fn publish_diagnostics(&self, stats: &mut Stats, r: &mut Run, tb: Timebase) {
         let wall = r.last_diag.0.elapsed().as_secs_f64();
         let rtf = (r.tick - r.last_diag.1) as f64 * tb.step_s / wall;
@@ -486,6 +550,7 @@ impl Loop {
             publish_failures: self.out.failures.load(Ordering::Relaxed),
             max_publish_us: f64::from_bits(self.max_publish_us.load(Ordering::Relaxed)),
             realtime_priority: &self.realtime,
+            fleet: self.fleet_values(),
         };
         let crafts: Vec<CraftView<'_>> = self
             .vessels
@@ -502,8 +567,12 @@ impl Loop {
                         .collect::<Vec<_>>()
                         .join(" ")
                 }),
-                encounter: Vec::new(),
-                overlapping: false,
+                encounter: self.encounter_values(k),
+                overlapping: self
+                    .host
+                    .nearest(k)
+                    .and_then(|e| self.host.encounters().get(e))
+                    .is_some_and(|e| e.overlapping),
             })
             .collect();
         let msg = status::report(stats, &view, &crafts);

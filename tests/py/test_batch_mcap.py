@@ -81,7 +81,9 @@ def read_bag(path, store):
 def test_bag_equals_what_the_node_publishes_in_lockstep(sim, tmp_path):
     text = scenario()
     types = all_types()
-    node = sim(text)
+    # The node records what it publishes too (`vessel-sim run --record`).
+    node_bag = tmp_path / "node.mcap"
+    node = sim(text, extra_args=["--record", str(node_bag)])
     p = node.peer
     readers = {t: p.reader(t, cls, qos=TF_STATIC_QOS if t == "/tf_static" else COLLECT_QOS)
                for t, (cls, _) in types.items()}
@@ -98,6 +100,7 @@ def test_bag_equals_what_the_node_publishes_in_lockstep(sim, tmp_path):
     bag = batch_bag(tmp_path, text, 4.0)
     jazzy_conns, jazzy = read_bag(bag, Stores.ROS2_JAZZY)
     _, humble = read_bag(bag, Stores.ROS2_HUMBLE)
+    _, recorded = read_bag(node_bag, Stores.ROS2_HUMBLE)
     assert set(jazzy) == set(types), set(jazzy) ^ set(types)
     ts = get_typestore(Stores.ROS2_JAZZY)
     for topic, (_, ros_type) in types.items():
@@ -120,6 +123,14 @@ def test_bag_equals_what_the_node_publishes_in_lockstep(sim, tmp_path):
         assert seen, f"the node published nothing on {topic}"
         for st, m in seen.items():
             assert st in in_bag, (topic, st)
+            assert in_bag[st] == m, (topic, st)
+        # The node's own bag: what it published (tick 0 as often as it offered it), every
+        # message also in the batch bag.
+        in_node_bag = {}
+        for m in recorded[topic]:
+            assert in_node_bag.setdefault(stamp_of(topic, m), as_plain(m)) == as_plain(m), topic
+        assert set(seen) <= set(in_node_bag), topic
+        for st, m in in_node_bag.items():
             assert in_bag[st] == m, (topic, st)
         # The bag misses nothing the node published up to the last answered tick (samples
         # measured later than the longest latency before it are still on their way).

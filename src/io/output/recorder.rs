@@ -17,6 +17,7 @@ use crate::io::ros::sensors::{self, DelayLine, Pending};
 use crate::io::ros::sim_host::ScenarioHost;
 use crate::io::ros::tick_messages::{TickMessages, CLOCK, TF, TF_STATIC};
 use crate::io::ros::topics::Names;
+use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, State, StepOutput};
 
 /// One sensor's frame, variances, absolute topics (in `sensors::topics` order) and its
@@ -30,6 +31,7 @@ pub struct SensorTopics {
 }
 
 /// One craft as the node publishes it: its names, message builder and sensors.
+#[derive(Clone, Debug)]
 pub struct CraftTopics {
     pub names: Names,
     pub messages: TickMessages,
@@ -179,16 +181,50 @@ pub fn craft_topics(
     plan: &Plan,
     settings: &NodeSettings,
 ) -> CraftTopics {
-    let frames = Frames::new(settings.ros.frames);
+    let mounts = host
+        .sensors()
+        .map(|(suite, _, _)| {
+            suite
+                .sensors()
+                .iter()
+                .map(|s| {
+                    let id = sensors::frame_id(&plan.frames.prefix, s.name(), settings.ros.frames);
+                    (id, s.spec.mounting)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let messages = TickMessages::new(
+        Frames::new(settings.ros.frames),
+        plan.frames.clone(),
+        host.thrusters(),
+        host.fins(),
+        settings.ros.publish_tf,
+        mounts,
+    );
+    craft(names, &messages, host.sensors(), host.step_s())
+}
+
+/// A craft to record from the node's message builder `messages` (its sensors' frames in
+/// `sensor_mounts`), its names, and its sensors (the suite, base topics and physics steps
+/// per tick, as `SimHost::sensors` gives them) on ticks of `tick_s`.
+pub fn craft(
+    names: &Names,
+    messages: &TickMessages,
+    suite: Option<(&SensorSuite, &[String], u32)>,
+    tick_s: f64,
+) -> CraftTopics {
+    let tick_ns = (tick_s * 1e9).round() as i64;
     let mut sensor_topics = Vec::new();
-    let mut mounts = Vec::new();
-    let tick_ns = (host.step_s() * 1e9).round() as i64;
-    if let Some((suite, bases, substeps)) = host.sensors() {
-        for (s, base) in suite.sensors().iter().zip(bases) {
-            let frame_id = sensors::frame_id(&plan.frames.prefix, s.name(), settings.ros.frames);
-            mounts.push((frame_id.clone(), s.spec.mounting));
+    if let Some((suite, bases, substeps)) = suite {
+        for ((s, base), (frame_id, _)) in suite
+            .sensors()
+            .iter()
+            .zip(bases)
+            .zip(&messages.sensor_mounts)
+        {
             sensor_topics.push(SensorTopics {
-                frame_id,
+                frame_id: frame_id.clone(),
                 variances: s.variances(),
                 topics: sensors::topics(&s.spec.parameters, base)
                     .iter()
@@ -200,15 +236,48 @@ pub fn craft_topics(
     }
     CraftTopics {
         names: names.clone(),
-        messages: TickMessages::new(
-            frames,
-            plan.frames.clone(),
-            host.thrusters(),
-            host.fins(),
-            settings.ros.publish_tf,
-            mounts,
-        ),
+        messages: messages.clone(),
         sensors: sensor_topics,
+    }
+}
+
+/// `vessel-sim run --record FILE.mcap`: where the node records what it publishes.
+static NODE_RECORDING: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+
+/// Makes the node record its publications to `path` (the command line's `--record`);
+/// checks now that the file can be created.
+pub fn record_node_to(path: &std::path::Path) -> Result<(), String> {
+    std::fs::File::create(path)
+        .map_err(|e| format!("--record: cannot create {}: {e}", path.display()))?;
+    NODE_RECORDING
+        .set(path.to_path_buf())
+        .map_err(|_| "--record given twice".to_string())
+}
+
+/// The node's recorder of `crafts`, if `--record` asked for one.
+pub fn node_recorder(
+    crafts: impl Iterator<Item = CraftTopics>,
+) -> Option<Recorder<std::io::BufWriter<std::fs::File>>> {
+    let path = NODE_RECORDING.get()?;
+    let opened = std::fs::File::create(path)
+        .map_err(|e| e.to_string())
+        .and_then(|f| {
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Recorder::new(
+                std::io::BufWriter::with_capacity(1 << 20, f),
+                &name,
+                crafts.collect(),
+            )
+        });
+    match opened {
+        Ok(r) => Some(r),
+        Err(e) => {
+            log::error!("--record {}: {e}; not recording", path.display());
+            None
+        }
     }
 }
 

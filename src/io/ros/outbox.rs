@@ -59,12 +59,30 @@ impl Outbox {
     /// Publishes until the loop hangs up; hands the writers back, so that the caller decides
     /// when they go (see `node::EXIT_LINGER`).
     pub fn run(self, rx: mpsc::Receiver<OutMsg>) -> Self {
+        // `--record`: what is published goes into a bag too.
+        let mut bag = crate::io::output::recorder::node_recorder(
+            self.vessels.iter().map(|v| v.recording.clone()),
+        );
+        let record = |r: Result<(), String>, bag: &mut Option<_>| {
+            if let Err(e) = r {
+                log::error!("--record: {e}; recording stopped");
+                *bag = None;
+            }
+        };
         while let Ok(m) = rx.recv() {
             match m {
-                OutMsg::Static(stamp) => self.publish_static(stamp),
+                OutMsg::Static(stamp) => {
+                    self.publish_static(stamp);
+                    if let Some(b) = &mut bag {
+                        record(b.record_static(stamp), &mut bag);
+                    }
+                }
                 OutMsg::State(stamp, crafts) => {
                     let t = Instant::now();
                     self.publish_state(stamp, &crafts);
+                    if let Some(b) = &mut bag {
+                        record(b.record_state(stamp, &crafts), &mut bag);
+                    }
                     let us = t.elapsed().as_secs_f64() * 1e6;
                     let prev = f64::from_bits(self.max_publish_us.load(Ordering::Relaxed));
                     if us > prev {
@@ -93,7 +111,15 @@ impl Outbox {
                         }
                     }
                     self.failures.fetch_add(fails, Ordering::Relaxed);
+                    if let Some(b) = &mut bag {
+                        record(b.record_sensors(craft, &list), &mut bag);
+                    }
                 }
+            }
+        }
+        if let Some(b) = bag {
+            if let Err(e) = b.finish() {
+                log::error!("--record: {e}");
             }
         }
         self

@@ -51,6 +51,8 @@ pub struct VesselOutlets {
     pub pubs: VesselPubs,
     pub sensors: Vec<SensorInfo>,
     pub messages: TickMessages,
+    /// Its topics for `--record` (the same messages into a bag).
+    pub recording: crate::io::output::recorder::CraftTopics,
 }
 
 /// Zeroes a craft's thrust and tau (fins neutral) when its commands go stale.
@@ -272,11 +274,14 @@ pub fn create(
         let hs = host.sensors(i);
         DelayLine::new(hs.map(|x| x.0), hs.map(|x| x.2).unwrap_or(1))
     };
+    let recording =
+        crate::io::output::recorder::craft(names, &messages, host.sensors(i), host.step_s());
     Ok(VesselEndpoints {
         outlets: VesselOutlets {
             pubs,
             sensors,
             messages,
+            recording,
         },
         inlets: VesselInlets {
             name: plan.name.clone(),

@@ -307,3 +307,42 @@ fn metrics_follow_a_drift_in_current() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `bag: true`, `format: none`: each run's MCAP is the bag `vessel-sim batch --out x.mcap`
+/// writes for the run's scenario, byte for byte, and no table is written.
+#[test]
+fn a_runs_bag_is_the_batch_bag_of_its_scenario() {
+    let dir = temp("bag");
+    let file = dir.join("s.yaml");
+    std::fs::write(
+        &file,
+        format!(
+            "scenario: {}\nduration_s: 3\nformat: none\nbag: true\nseeds: 2\nmetrics:\n  final_north: {{final: N}}\n",
+            repo().join("config/scenarios/otter_turn_calm.yaml").display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    sweep::main(&args(&format!(
+        "{} --out {} --quiet",
+        file.display(),
+        out.display()
+    )))
+    .unwrap();
+    let batch = dir.join("batch");
+    std::fs::create_dir_all(&batch).unwrap();
+    for id in 0..2 {
+        let name = format!("run-{id:06}.mcap");
+        vessel_sim::io::batch::main(&args(&format!(
+            "batch {} --out {}",
+            out.join(format!("run-{id:06}.yaml")).display(),
+            batch.join(&name).display()
+        )))
+        .unwrap();
+        let bag = std::fs::read(out.join(&name)).unwrap();
+        assert!(bag.starts_with(b"\x89MCAP0\r\n"), "{name}");
+        assert_eq!(bag, std::fs::read(batch.join(&name)).unwrap(), "{name}");
+        assert!(!out.join(format!("run-{id:06}.csv")).exists());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -209,6 +209,9 @@ pub struct TableSink<W: Write> {
     /// Records in the input (the header's shape).
     rows_in: u64,
     rows: u64,
+    /// Rows the output's header states (`.npy`) and rows written.
+    rows_out: u64,
+    written: u64,
     row: Vec<f64>,
     bytes: Vec<u8>,
 }
@@ -224,6 +227,8 @@ impl<W: Write> TableSink<W> {
             ncols: 0,
             rows_in: 0,
             rows: 0,
+            rows_out: 0,
+            written: 0,
             row: Vec::new(),
             bytes: Vec::new(),
         }
@@ -257,6 +262,7 @@ impl<W: Write> TableSink<W> {
             // t = 0, every `every`-th step, the last.
             let steps = rows.saturating_sub(1);
             let rows_out = 1 + steps / self.every + u64::from(steps % self.every != 0);
+            self.rows_out = rows_out;
             match format {
                 TableOut::Csv => csv::push_header(&mut self.bytes, &names),
                 TableOut::Npy => self.bytes = npy::header(&names, rows_out),
@@ -278,6 +284,7 @@ impl<W: Write> TableSink<W> {
         let last = self.rows + 1 == self.rows_in;
         if let Some((out, format)) = &mut self.out {
             if self.rows.is_multiple_of(self.every) || last {
+                self.written += 1;
                 match format {
                     TableOut::Csv => {
                         csv::push_rows(&mut self.bytes, &self.row, self.ncols);
@@ -306,6 +313,12 @@ impl<W: Write> TableSink<W> {
             )));
         }
         let values = m.values();
+        if self.out.is_some() && self.written != self.rows_out {
+            return Err(invalid(format!(
+                "{} rows written, {} due",
+                self.written, self.rows_out
+            )));
+        }
         if let Some((out, _)) = &mut self.out {
             out.flush()?;
         }

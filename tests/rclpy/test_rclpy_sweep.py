@@ -15,6 +15,7 @@ import time
 from conftest import REPO, SCENARIOS, _child_env, next_domain, sim_binary
 
 FAILING_RUN = 7
+MCAP_MAGIC = b"\x89MCAP0\r\n"
 CONTROLLER = (
     'if [ "$VESSEL_SIM_RUN" = {fail} ]; then echo "deliberate failure in run $VESSEL_SIM_RUN" >&2; exit 1; fi; '
     "exec {python} examples/otter_autopilot/node.py --ros-args -r __ns:=/otter "
@@ -24,6 +25,7 @@ CONTROLLER = (
 SWEEP = """
 scenario: {scenario}
 duration_s: 25
+bag: true
 seeds: 5
 axes:
   environment.waves.hs_m: [0.5, 1.25, 2.0]
@@ -99,6 +101,9 @@ def test_closed_loop_sweep_of_the_otter_autopilot(tmp_path):
         # 25 s at 100 Hz, every tick and t = 0.
         lines = (out / f"run-{int(r['run']):06d}.csv").read_text().count("\n")
         assert lines == 1 + 2501, (r["run"], lines)
+        # The node's own bag of the run (--record), complete: MCAP's magic at both ends.
+        bag = (out / f"run-{int(r['run']):06d}.mcap").read_bytes()
+        assert bag[:8] == MCAP_MAGIC and bag[-8:] == MCAP_MAGIC, r["run"]
     # A higher sea rolls the craft more (mean over the seeds).
     roll = {}
     for r in rows:

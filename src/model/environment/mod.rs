@@ -350,11 +350,16 @@ fn evaluate_parts(
         }
     }
     if let Some(field) = field {
-        out.wave_elevation_m = r * field.elevation(time_s, eta[0], eta[1]);
-        if let Some(model) = wave_model {
-            let l = model.evaluate(field.components(), time_s, eta, nu);
-            out.tau_waves = l.first_order * r;
-            out.tau_drift = l.drift * (r * r);
+        // With RAOs one pass over the components gives the loads and the elevation (the
+        // same value as `elevation`, bit for bit, so hulls with and without RAOs agree).
+        match wave_model {
+            Some(model) => {
+                let (l, zeta) = model.evaluate_in(field, time_s, eta);
+                out.wave_elevation_m = r * zeta;
+                out.tau_waves = l.first_order * r;
+                out.tau_drift = l.drift * (r * r);
+            }
+            None => out.wave_elevation_m = r * field.elevation(time_s, eta[0], eta[1]),
         }
     }
     out

@@ -7,6 +7,9 @@
 use std::f64::consts::PI;
 
 use super::spectra::{WaveSpectrum, GRAVITY_M_S2};
+#[cfg(target_arch = "x86_64")]
+use super::wave_loads::avx2;
+use super::wave_loads::{sin_cos, LaneSum};
 use crate::model::rng::Rng;
 
 /// One harmonic component of the sea, in NED.
@@ -77,13 +80,17 @@ pub struct SeaState {
     pub spreading: Option<Spreading>,
 }
 
-/// The wave field: components with what the hot path needs precomputed.
+/// The wave field: components with what the hot path needs precomputed, one array per
+/// quantity (so that the per-component loops vectorise).
 #[derive(Clone, Debug, Default)]
 pub struct WaveField {
     components: Vec<WaveComponent>,
     /// k_k cos chi_k and k_k sin chi_k, rad/m.
     k_north: Vec<f64>,
     k_east: Vec<f64>,
+    omega: Vec<f64>,
+    phase: Vec<f64>,
+    amplitude: Vec<f64>,
 }
 
 impl WaveField {
@@ -169,6 +176,9 @@ impl WaveField {
             .map(|c| c.wavenumber_rad_m * c.direction_to_rad.sin())
             .collect();
         Self {
+            omega: components.iter().map(|c| c.omega_rad_s).collect(),
+            phase: components.iter().map(|c| c.phase_rad).collect(),
+            amplitude: components.iter().map(|c| c.amplitude_m).collect(),
             components,
             k_north,
             k_east,
@@ -180,14 +190,91 @@ impl WaveField {
     }
 
     /// Elevation zeta = sum A_k cos(theta_k) at `time_s` and NED (north_m, east_m), m, up.
+    /// `lane_sum` of the real parts of `phasors_into`, bit for bit (the same arithmetic).
     #[inline]
     pub fn elevation(&self, time_s: f64, north_m: f64, east_m: f64) -> f64 {
-        let mut zeta = 0.0;
-        for ((c, kn), ke) in self.components.iter().zip(&self.k_north).zip(&self.k_east) {
-            let theta = c.omega_rad_s * time_s - (kn * north_m + ke * east_m) + c.phase_rad;
-            zeta += c.amplitude_m * theta.cos();
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: the CPU has AVX2 (detected at run time).
+            return unsafe { self.elevation_avx2(time_s, north_m, east_m) };
         }
-        zeta
+        self.elevation_portable(time_s, north_m, east_m)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn elevation_avx2(&self, time_s: f64, north_m: f64, east_m: f64) -> f64 {
+        self.elevation_portable(time_s, north_m, east_m)
+    }
+
+    #[inline(always)]
+    pub(crate) fn elevation_portable(&self, time_s: f64, north_m: f64, east_m: f64) -> f64 {
+        // Blocks of cosines (a loop that vectorises), summed as `lane_sum` sums.
+        const BLOCK: usize = 64;
+        let n = self.components.len();
+        let (omega, phase, amp) = (&self.omega[..n], &self.phase[..n], &self.amplitude[..n]);
+        let (kn, ke) = (&self.k_north[..n], &self.k_east[..n]);
+        let mut sum = LaneSum::default();
+        let mut block = [0.0; BLOCK];
+        let mut start = 0;
+        while start < n {
+            let m = BLOCK.min(n - start);
+            for (j, x) in block[..m].iter_mut().enumerate() {
+                let k = start + j;
+                let theta = omega[k] * time_s - (kn[k] * north_m + ke[k] * east_m) + phase[k];
+                *x = amp[k] * sin_cos(theta).1;
+            }
+            sum.add(&block[..m]);
+            start += m;
+        }
+        sum.total()
+    }
+
+    /// The phasors A_k e^{i theta_k} at `time_s` and NED (north_m, east_m): real parts into
+    /// `re`, imaginary into `im` (each as long as the components), in the components' order.
+    /// The same values on every CPU (a wider SIMD level runs the same operations).
+    #[inline]
+    pub fn phasors_into(
+        &self,
+        time_s: f64,
+        north_m: f64,
+        east_m: f64,
+        re: &mut [f64],
+        im: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: the CPU has AVX2 (detected at run time).
+            return unsafe { self.phasors_avx2(time_s, north_m, east_m, re, im) };
+        }
+        self.phasors_portable(time_s, north_m, east_m, re, im)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn phasors_avx2(&self, time_s: f64, north_m: f64, east_m: f64, re: &mut [f64], im: &mut [f64]) {
+        self.phasors_portable(time_s, north_m, east_m, re, im)
+    }
+
+    #[inline(always)]
+    pub(crate) fn phasors_portable(
+        &self,
+        time_s: f64,
+        north_m: f64,
+        east_m: f64,
+        re: &mut [f64],
+        im: &mut [f64],
+    ) {
+        let n = self.components.len();
+        let (omega, phase, amp) = (&self.omega[..n], &self.phase[..n], &self.amplitude[..n]);
+        let (kn, ke) = (&self.k_north[..n], &self.k_east[..n]);
+        let (re, im) = (&mut re[..n], &mut im[..n]);
+        for k in 0..n {
+            let theta = omega[k] * time_s - (kn[k] * north_m + ke[k] * east_m) + phase[k];
+            let (s, c) = sin_cos(theta);
+            re[k] = amp[k] * c;
+            im[k] = amp[k] * s;
+        }
     }
 
     /// The variance the components carry, sum A_k^2 / 2, m^2.

@@ -3,6 +3,7 @@ default RMW's), on the default scenario: 100 Hz ticks, state published every sec
 
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3, Wrench
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -19,25 +20,44 @@ def test_pause_step_resume_and_reset_with_rclpy_clients(sim, ros):
     n = peer.node
     clocks = peer.collector(Clock, "/clock", 100)
     odoms = peer.collector(Odometry, "/odom", 100)
+    diags = peer.collector(DiagnosticArray, "/diagnostics", 100)
     cmd = n.create_publisher(Wrench, "/cmd_wrench", 10)
     pause = n.create_client(SetBool, "/vessel_sim/pause")
     step = n.create_client(Trigger, "/vessel_sim/step")
     reset = n.create_client(Trigger, "/vessel_sim/reset")
     peer.spin_until(lambda: odoms and cmd.get_subscription_count() >= 1, what="odom and cmd_wrench matched")
 
-    # Push the boat ahead so that the reset has something to undo.
-    for _ in range(30):
+    # Push the boat ahead (a 20 Hz controller) until it has moved, so that the reset has
+    # something to undo.
+    deadline = time.monotonic() + 10
+    while odoms[-1].pose.pose.position.x ** 2 + odoms[-1].pose.pose.position.y ** 2 <= 0.3 ** 2:
+        assert time.monotonic() < deadline, f"not moved by 150 N within 10 s: {odoms[-1].pose.pose.position}"
         cmd.publish(Wrench(force=Vector3(x=150.0)))
         peer.spin_for(0.05)
     moved = odoms[-1]
-    assert moved.pose.pose.position.x ** 2 + moved.pose.pose.position.y ** 2 > 0.3 ** 2
 
     r = peer.call(step, Trigger.Request())
     assert not r.success and "paused" in r.message, "~/step is refused while running"
 
     r = peer.call(pause, SetBool.Request(data=True))
     assert r.success and r.message == "paused"
-    peer.spin_for(0.2)
+    # The node reports once a second, also while paused, stamped with the last tick it
+    # published; every /clock sample sent before the pause has arrived once that one has
+    # (one reliable writer, in order).
+    diags.clear()
+
+    def paused_report():
+        for d in diags:
+            v = {kv.key: kv.value for kv in d.status[0].values}
+            if v["mode"] == "paused":
+                return d.header.stamp, round(float(v["sim_time_s"]) / 0.01)
+
+    peer.spin_until(paused_report, timeout=5.0, what="a /diagnostics report in mode paused")
+    stamp, tick = paused_report()
+    t_paused = stamp_ns(stamp)
+    peer.spin_until(lambda: clocks and stamp_ns(clocks[-1].clock) >= t_paused, timeout=5.0,
+                    what="/clock of the last tick before the pause")
+    assert stamp_ns(clocks[-1].clock) == t_paused, "no tick past the one the pause stopped at"
     clocks.clear()
     odoms.clear()
     peer.spin_for(0.5)
@@ -55,7 +75,10 @@ def test_pause_step_resume_and_reset_with_rclpy_clients(sim, ros):
         assert stamp_ns(odoms[-1].header.stamp) == stepped[-1], "the state of the tick reached"
     peer.spin_for(0.3)
     assert len(clocks) == 5 and len(odoms) == 5, "one publication per step"
-    assert [b - a for a, b in zip(stepped, stepped[1:])] == [TICK_NS] * 4
+    # From the paused tick on (published every second tick: the last published may be the
+    # one before it), one tick after the other.
+    first = t_paused + (tick + 1 - (tick - tick % 2)) * TICK_NS
+    assert stepped == [first + i * TICK_NS for i in range(5)]
 
     r = peer.call(pause, SetBool.Request(data=False))
     assert r.success and r.message == "running"
@@ -68,10 +91,18 @@ def test_pause_step_resume_and_reset_with_rclpy_clients(sim, ros):
 
     r = peer.call(reset, Trigger.Request())
     assert r.success, r.message
-    peer.spin_for(0.1)
+    # Samples sent before the reset may still arrive: the first one near the origin is the
+    # reset's, and it must come within the deadline (the boat, coasting ahead, does not come
+    # back by itself); from there the boat stays at the origin.
     odoms.clear()
-    peer.spin_until(lambda: odoms, what="odom after the reset")
-    back = odoms[0]
-    assert abs(back.pose.pose.position.x) < 0.05 and abs(back.pose.pose.position.y) < 0.05
+
+    def home(o):
+        return abs(o.pose.pose.position.x) < 0.05 and abs(o.pose.pose.position.y) < 0.05
+
+    peer.spin_until(lambda: any(home(o) for o in odoms), timeout=5.0, what="odom at the origin after the reset")
+    k = next(i for i, o in enumerate(odoms) if home(o))
+    back = odoms[k]
+    peer.spin_until(lambda: len(odoms) >= k + 6, timeout=5.0, what="odom after the reset")
+    assert all(home(o) for o in odoms[k:]), "stays at the origin"
     # The clock keeps running forward across a reset.
     assert stamp_ns(back.header.stamp) > stamp_ns(moved.header.stamp)

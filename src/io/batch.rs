@@ -146,6 +146,9 @@ impl BatchArgs {
 /// `vessel-sim batch ...`: run and write the table or the bag. Errors are printable messages.
 pub fn main(args: &[String]) -> Result<(), String> {
     let a = BatchArgs::parse(args)?;
+    if crate::io::fleet_batch::is_fleet(&a.scenario) {
+        return crate::io::fleet_batch::main(&a);
+    }
     let scenario = if a.scenario == "default" && !Path::new("default").exists() {
         Scenario::embedded_default()
     } else {
@@ -224,7 +227,7 @@ fn steps_for(duration_s: f64, h: f64) -> u64 {
 
 /// Rows written for `steps` steps at `--every`: t = 0, every `every`-th step, the last.
 fn rows_for(steps: u64, every: u64) -> u64 {
-    1 + steps / every + u64::from(steps % every != 0)
+    1 + steps / every + u64::from(!steps.is_multiple_of(every))
 }
 
 /// Run `scenario` for `duration_s` and write the table to `out` in `format` (every
@@ -264,7 +267,7 @@ pub fn run_table<W: Write + ?Sized>(
                     .map_err(|e| e.to_string())?;
                 sim.step(&commands).map_err(|e| e.to_string())?;
                 sensors.sample_state(sim.state(), &sim.last_output().environment);
-                if k % every == 0 || k == steps {
+                if k.is_multiple_of(every) || k == steps {
                     rows.push(|r| columns::push_row(r, sim.state(), sim.last_output(), &sensors))?;
                 }
             }

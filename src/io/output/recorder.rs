@@ -323,7 +323,7 @@ pub fn run(
         let stamp = Time::from_nanos(tick as i64 * step_ns);
         let due = delay.advance(host.sensors().map(|s| s.0), tick, stamp);
         rec.record_sensors(0, &due)?;
-        if tick % publish_every == 0 {
+        if tick.is_multiple_of(publish_every) {
             rec.record_state(stamp, &snapshot(&host))?;
         }
     }

@@ -7,8 +7,11 @@ node (the same sea at the same place gives the same elevation, to the bit) and r
 
 import threading
 import time
+from dataclasses import dataclass, field
 
+import cyclonedds.idl.types as t
 import numpy as np
+from cyclonedds.idl import IdlStruct
 
 import ros_types as rt
 from conftest import COLLECT_QOS, TF_STATIC_QOS, LockstepController, Peer, scenario_yaml, stamp_ns
@@ -247,3 +250,61 @@ def test_lockstep_timeouts_are_counted_per_craft(sim):
     assert int(v["bravo"]["lockstep_timeouts"]) >= 10
     assert v["charlie"]["lockstep_timeouts"] == "0"
     assert wall > 45 * 0.05, "each of bravo's silent ticks waited its timeout"
+
+
+# robot_localization/srv/SetPose in the rmw_cyclonedds mapping (request id inline).
+@dataclass
+class PoseWithCovarianceStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovarianceStamped_"):
+    header: rt.Header = field(default_factory=rt.Header)
+    pose: rt.PoseWithCovariance = field(default_factory=rt.PoseWithCovariance)
+
+
+@dataclass
+class SetPoseRequest(IdlStruct, typename="robot_localization::srv::dds_::SetPose_Request_"):
+    client_guid_low: t.array[t.uint8, 8] = field(default_factory=lambda: [0] * 8)
+    seq_high: t.int32 = 0
+    seq_low: t.uint32 = 0
+    pose: PoseWithCovarianceStamped = field(default_factory=PoseWithCovarianceStamped)
+
+
+@dataclass
+class SetPoseResponse(IdlStruct, typename="robot_localization::srv::dds_::SetPose_Response_"):
+    client_guid_low: t.array[t.uint8, 8] = field(default_factory=lambda: [0] * 8)
+    seq_high: t.int32 = 0
+    seq_low: t.uint32 = 0
+    structure_needs_at_least_one_field: t.uint8 = 0
+
+
+def test_one_craft_is_placed_or_reset_while_the_others_go_on(sim):
+    node = sim(fleet_yaml([("alpha", ""), ("bravo", "initial: {eta: {north_m: 30.0}}")]))
+    p = node.peer
+    odom = {n: p.reader(f"/{n}/odom", rt.Odometry, qos=COLLECT_QOS) for n in ("alpha", "bravo")}
+    push = p.writer("/alpha/cmd_wrench", rt.Wrench)
+    Peer.wait_matched(push)
+    for r in odom.values():
+        Peer.wait_matched(r)
+    t_end = time.monotonic() + 1.0
+    while time.monotonic() < t_end:
+        push.write(rt.Wrench(force=rt.Vector3(80.0, 0, 0)))
+        time.sleep(0.02)
+    # bravo to ENU (x 12, y -7), heading ENU yaw 0.3 rad (NED psi = pi/2 - 0.3), at rest.
+    yaw = 0.3
+    req = SetPoseRequest(pose=PoseWithCovarianceStamped(
+        header=rt.Header(frame_id="world"),
+        pose=rt.PoseWithCovariance(pose=rt.Pose(position=rt.Point(12.0, -7.0, 0.0),
+                                                orientation=rt.Quaternion(0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2))))))
+    p.call(p.service_client("/bravo/set_pose", SetPoseRequest, SetPoseResponse), req)
+    time.sleep(0.1)
+    b = Peer.latest(odom["bravo"])
+    pos = b.pose.pose.position
+    assert abs(pos.x - 12.0) < 0.01 and abs(pos.y + 7.0) < 0.01, pos
+    assert abs(_yaw(b) - yaw) < 1e-3, _yaw(b)
+    a = Peer.latest(odom["alpha"])
+    assert a.pose.pose.position.y > 0.1 and a.twist.twist.linear.x > 0.1, "alpha goes on, under way"
+    # alpha back to its initial state (origin, at rest); bravo stays where it was put.
+    got = p.call(p.service_client("/alpha/reset", rt.TriggerRequest, rt.TriggerResponse), rt.TriggerRequest())
+    assert got.success, got.message
+    time.sleep(0.1)
+    a, b = Peer.latest(odom["alpha"]), Peer.latest(odom["bravo"])
+    assert abs(a.pose.pose.position.y) < 0.05 and abs(a.twist.twist.linear.x) < 0.05, a.pose.pose.position
+    assert abs(b.pose.pose.position.x - 12.0) < 0.05

@@ -108,6 +108,27 @@ impl Frames {
         }
     }
 
+    /// eta (NED position, zyx Euler angles of FRD in NED) from a pose in the world frame:
+    /// the inverse of `world_vec` and `attitude`.
+    pub fn eta_in(&self, position: &Vector3, orientation: &Quaternion) -> Vector6 {
+        let q = UnitQuaternion::from_quaternion(NQuaternion::new(
+            orientation.w,
+            orientation.x,
+            orientation.y,
+            orientation.z,
+        ));
+        let (ned, q_nb) = if self.enu() {
+            (
+                V3::new(position.y, position.x, -position.z),
+                q_enu_from_ned().inverse() * q * q_frd_from_flu().inverse(),
+            )
+        } else {
+            (V3::new(position.x, position.y, position.z), q)
+        };
+        let (phi, theta, psi) = q_nb.euler_angles();
+        Vector6::new(ned[0], ned[1], ned[2], phi, theta, psi)
+    }
+
     /// Thruster pose in the body frame, from its FRD position and its azimuth (rad about
     /// FRD z; 0 for a fixed thruster pointing along its direction).
     pub fn thruster_rotation(&self, direction_frd: &V3) -> Quaternion {

@@ -349,6 +349,32 @@ pub struct SetBoolResponse {
 }
 impl Message for SetBoolResponse {}
 
+/// geometry_msgs/msg/PoseWithCovarianceStamped.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovarianceStamped {
+    pub header: Header,
+    pub pose: PoseWithCovariance,
+}
+ros_msg!("geometry_msgs", PoseWithCovarianceStamped);
+
+/// robot_localization/srv/SetPose request: the pose to take.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SetPoseRequest {
+    pub pose: PoseWithCovarianceStamped,
+}
+impl Message for SetPoseRequest {}
+
+/// robot_localization/srv/SetPose response (empty: one byte in ROS 2).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SetPoseResponse {
+    pub structure_needs_at_least_one_field: u8,
+}
+impl Message for SetPoseResponse {}
+
+pub fn set_pose_type() -> ServiceTypeName {
+    ServiceTypeName::new("robot_localization", "SetPose")
+}
+
 pub fn trigger_type() -> ServiceTypeName {
     ServiceTypeName::new("std_srvs", "Trigger")
 }

@@ -20,10 +20,11 @@ use log::info;
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::{Context, NodeName, NodeOptions};
 
+use super::frames::Frames;
 use super::host::{SimHost, SingleHost, WorldHost};
 use super::outbox::{OutMsg, Outbox, OutboxSender, SharedPubs};
 use super::parameters::{spawn_parameter_services, ParamTable, Parameters};
-use super::services::{spawn_world_services, Control, Waker};
+use super::services::{spawn_craft_services, spawn_world_services, Control, Waker};
 use super::tick_loop::Loop;
 use super::tick_messages as tm;
 use super::topics::{publisher, ros_default, tf_static};
@@ -136,6 +137,20 @@ pub fn run_world(
     let (ctl_tx, ctl_rx) = mpsc::channel::<Control>();
     let waker = Waker::new(ctl_tx, inlets.iter().map(|v| v.inbox.clone()).collect());
     spawn_world_services(&mut node, &runtime, names, plan.mapping, &waker)?;
+    // A fleet's craft each have a reset of their own.
+    if crafts.len() > 1 || crafts.iter().any(|c| !c.name.is_empty()) {
+        for (i, craft) in crafts.iter().enumerate() {
+            spawn_craft_services(
+                &mut node,
+                &runtime,
+                &craft.names,
+                plan.mapping,
+                &waker,
+                i,
+                Frames::new(settings.ros.frames),
+            )?;
+        }
+    }
     // Parameter changes are announced by the loop, which sees every one (a set, a reset, a
     // timeline event), through the outbox.
     let table: ParamTable = Arc::new(Mutex::new(Vec::new()));

@@ -154,3 +154,74 @@ pub fn spawn_world_services(
     );
     Ok(())
 }
+
+/// A craft's own services in its namespace (a fleet): `reset` (std_srvs/Trigger: the
+/// craft back to its initial state, the others and the clock go on) and `set_pose`
+/// (robot_localization/srv/SetPose: the craft placed at a pose in the world frame, at rest).
+pub fn spawn_craft_services(
+    node: &mut Node,
+    runtime: &tokio::runtime::Runtime,
+    names: &Names,
+    mapping: ServiceMapping,
+    waker: &Waker,
+    craft: usize,
+    frames: super::frames::Frames,
+) -> Result<(), String> {
+    let qos = service_qos();
+    let reset = node
+        .create_server::<TriggerRequest, TriggerResponse>(
+            mapping,
+            &topic_name(&names.resolve("reset"))?,
+            &trigger_type(),
+            qos.clone(),
+            qos.clone(),
+        )
+        .map_err(|e| format!("service reset: {e:?}"))?;
+    serve_by_loop(
+        runtime,
+        reset,
+        waker.clone(),
+        move |_, reply| {
+            (
+                Control::ResetCraft(craft, None, reply),
+                Err("simulation stopped".into()),
+            )
+        },
+        |r| TriggerResponse {
+            success: r.is_ok(),
+            message: r
+                .err()
+                .unwrap_or_else(|| "vessel reset to its initial state".into()),
+        },
+    );
+    let set_pose = node
+        .create_server::<SetPoseRequest, SetPoseResponse>(
+            mapping,
+            &topic_name(&names.resolve("set_pose"))?,
+            &set_pose_type(),
+            qos.clone(),
+            qos,
+        )
+        .map_err(|e| format!("service set_pose: {e:?}"))?;
+    serve_by_loop(
+        runtime,
+        set_pose,
+        waker.clone(),
+        move |req: SetPoseRequest, reply| {
+            let p = &req.pose.pose.pose;
+            let position = Vector3::new(p.position.x, p.position.y, p.position.z);
+            let eta = frames.eta_in(&position, &p.orientation);
+            (
+                Control::ResetCraft(craft, Some(eta), reply),
+                Err("simulation stopped".into()),
+            )
+        },
+        |r: Result<(), String>| {
+            if let Err(e) = r {
+                log::warn!("set_pose refused: {e}");
+            }
+            SetPoseResponse::default()
+        },
+    );
+    Ok(())
+}

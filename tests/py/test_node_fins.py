@@ -35,8 +35,19 @@ def test_rudder_lift_turns_the_remus_and_bad_fin_commands_are_dropped(sim):
     x_r = fin["position_m"][0]
 
     delta = 0.1
-    for _ in range(30):  # 1.5 s: fifteen time constants, the deflection has settled
+
+    def rudder_angle(m):
+        q = {t.child_frame_id: t for t in m.transforms}["remus/fin_rudder"].transform.rotation
+        return 2.0 * math.atan2(q.z, q.w)
+
+    # Command the rudder at 20 Hz until /tf shows it settled (the fin lags its command by a
+    # first order): the loads below are then those of `delta`, to a part in 10^7.
+    deadline = time.monotonic() + 10
+    angle = None
+    while angle is None or abs(angle - delta) > 1e-8:
+        assert time.monotonic() < deadline, f"rudder at {angle} rad, not {delta}, after 10 s"
         rudder.write(rt.Float64(delta))
+        angle = next((rudder_angle(m) for m in reversed(tf.take(N=1000))), angle)
         time.sleep(0.05)
     for r in (thrust, odom):  # what came before the deflection settled
         while r.take(N=1000):
@@ -74,11 +85,18 @@ def test_rudder_lift_turns_the_remus_and_bad_fin_commands_are_dropped(sim):
     both.write(rt.Float64MultiArray(data=[0.1, 0.0, 0.0]))  # three values for two fins
     both.write(rt.Float64MultiArray(data=[math.nan, 0.0]))
     rudder.write(rt.Float64(math.inf))
-    both.write(rt.Float64MultiArray(data=[delta, 0.0]))  # valid: keeps the watchdog quiet
-    time.sleep(0.3)
-    while diag.take(N=1000):  # reports from before
-        pass
-    d = Peer.take_until(diag, count=1, timeout=3)[0]  # the next 1 Hz report
-    v = {kv.key: kv.value for kv in d.status[0].values}
-    assert int(v["commands_dropped"]) == 3, v
-    assert Peer.latest(odom).twist.twist.angular.z < -0.02, "the valid array holds the rudder"
+
+    def dropped(d):
+        return int({kv.key: kv.value for kv in d.status[0].values}["commands_dropped"])
+
+    # From here on only the valid array commands the rudder (at 20 Hz, within the 1 s
+    # watchdog), until the first 1 Hz report counting all three and the one after it.
+    reports = []
+    deadline = time.monotonic() + 6
+    while len(reports) < 2:
+        assert time.monotonic() < deadline, f"reports: {[dropped(d) for d in reports]}"
+        both.write(rt.Float64MultiArray(data=[delta, 0.0]))
+        reports += [d for d in diag.take(N=100) if reports or dropped(d) >= 3]
+        time.sleep(0.05)
+    assert [dropped(d) for d in reports[:2]] == [3, 3], "three dropped, no more"
+    assert abs(rudder_angle(Peer.latest(tf)) - delta) < 1e-8, "the valid array holds the rudder"

@@ -167,8 +167,7 @@ def test_reset_recovers_from_a_fault(sim):
     s = _report(e["diag"])
     assert s.level == 0, s.message
     t0 = stamp_ns(Peer.latest(e["clock"]).clock)
-    time.sleep(0.3)
-    assert stamp_ns(Peer.latest(e["clock"]).clock) > t0
+    Peer.take_until(e["clock"], lambda c: stamp_ns(c.clock) > t0, timeout=5)  # the clock goes on
 
 
 # Malformed payloads under the right type names: fewer bytes than the type needs.

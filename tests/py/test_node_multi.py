@@ -26,12 +26,16 @@ def test_two_vessels_in_two_namespaces(sim):
     cmd = peer.writer("/alpha/cmd_wrench", rt.Wrench)
     for e in (oa, ob, tf, cmd):
         Peer.wait_matched(e)
-    for _ in range(15):
+    # alpha pushed at 20 Hz until it makes 0.3 m/s ahead.
+    deadline = time.monotonic() + 10
+    ma = None
+    while ma is None or ma.twist.twist.linear.x <= 0.3:
+        assert time.monotonic() < deadline, f"alpha is pushed: {ma and ma.twist.twist.linear}"
         cmd.write(rt.Wrench(force=rt.Vector3(80.0, 0, 0)))
+        ma = (oa.take(N=1000) or [ma])[-1]
         time.sleep(0.05)
-    ma, mb = Peer.latest(oa), Peer.latest(ob)
+    mb = Peer.latest(ob)
     assert ma.child_frame_id == "alpha/base_link" and mb.child_frame_id == "bravo/base_link"
-    assert ma.twist.twist.linear.x > 0.3, "alpha is pushed"
     # bravo only settles from its initial draft (a few cm/s of surge from the pitch coupling).
     assert abs(mb.twist.twist.linear.x) < 0.2 * ma.twist.twist.linear.x, "bravo is not pushed"
     children = {t.child_frame_id for m in Peer.collect({"t": tf}, 0.3)["t"] for t in m.transforms}

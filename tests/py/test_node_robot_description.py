@@ -8,7 +8,6 @@ transform a joint's origin at rest).
 
 import math
 import pathlib
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,8 +54,10 @@ def start(sim, vessel, ned=False):
     ros = "frames: ned_frd" if ned else ""
     node = sim(scenario_yaml(vessel=vessel, namespace="/boat", ros_extra=ros))
     p = node.peer
-    # Joined after the node sent its one sample: transient local must hand it over.
-    time.sleep(0.5)
+    # Joined after the node sent its one sample (a first reader has it): transient local
+    # must hand it over.
+    for topic, cls in (("/boat/robot_description", String), ("/tf_static", rt.TFMessage)):
+        Peer.take_until(p.reader(topic, cls, qos=TF_STATIC_QOS), timeout=10.0)
     desc = p.reader("/boat/robot_description", String, qos=TF_STATIC_QOS)
     tf_static = p.reader("/tf_static", rt.TFMessage, qos=TF_STATIC_QOS)
     tf = p.reader("/tf", rt.TFMessage)

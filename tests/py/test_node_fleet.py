@@ -294,17 +294,19 @@ def test_one_craft_is_placed_or_reset_while_the_others_go_on(sim):
         pose=rt.PoseWithCovariance(pose=rt.Pose(position=rt.Point(12.0, -7.0, 0.0),
                                                 orientation=rt.Quaternion(0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2))))))
     p.call(p.service_client("/bravo/set_pose", SetPoseRequest, SetPoseResponse), req)
-    time.sleep(0.1)
-    b = Peer.latest(odom["bravo"])
-    pos = b.pose.pose.position
-    assert abs(pos.x - 12.0) < 0.01 and abs(pos.y + 7.0) < 0.01, pos
+    # Samples sent before the call may still arrive: the first one at the pose is the call's
+    # (bravo, at rest 30 m north, does not get there by itself).
+    b = Peer.take_until(odom["bravo"], lambda o: abs(o.pose.pose.position.x - 12.0) < 0.01
+                        and abs(o.pose.pose.position.y + 7.0) < 0.01, timeout=5)[0]
     assert abs(_yaw(b) - yaw) < 1e-3, _yaw(b)
     a = Peer.latest(odom["alpha"])
     assert a.pose.pose.position.y > 0.1 and a.twist.twist.linear.x > 0.1, "alpha goes on, under way"
     # alpha back to its initial state (origin, at rest); bravo stays where it was put.
     got = p.call(p.service_client("/alpha/reset", rt.TriggerRequest, rt.TriggerResponse), rt.TriggerRequest())
     assert got.success, got.message
-    time.sleep(0.1)
-    a, b = Peer.latest(odom["alpha"]), Peer.latest(odom["bravo"])
-    assert abs(a.pose.pose.position.y) < 0.05 and abs(a.twist.twist.linear.x) < 0.05, a.pose.pose.position
+    # The first alpha sample at the origin and at rest is the reset's (under way, it does not
+    # come back by itself).
+    a = Peer.take_until(odom["alpha"], lambda o: abs(o.pose.pose.position.y) < 0.05
+                        and abs(o.twist.twist.linear.x) < 0.05, timeout=5)[0]
+    b = Peer.latest(odom["bravo"])
     assert abs(b.pose.pose.position.x - 12.0) < 0.05

@@ -222,7 +222,14 @@ impl FleetScenario {
             ("sensors", file.sensors.is_some()),
         ] {
             if given {
-                return Err(err(
+                // The top-level key's line (the same key sits inside the vessels too).
+                let line = text
+                    .lines()
+                    .position(|l| l.starts_with(&format!("{key}:")))
+                    .map(|i| i + 1);
+                return Err(ConfigError::new(
+                    origin,
+                    line,
                     key,
                     format!(
                         "in a fleet scenario `{key}:` belongs under each vessel (vessels[i].{key})"

@@ -150,3 +150,49 @@ def test_state_topics_at_the_publish_rate_sensors_at_their_own(tmp_path):
     imu = [stamp_of("", m) for m in msgs[f"{NS}/sensors/imu/imu"]]
     assert imu == list(range(50_000_000, 2_900_000_001, 50_000_000))
     assert len(msgs["/tf_static"]) == 1
+
+
+def test_foxglove_mcap_reader_decodes_the_bag_and_its_rosbag2_metadata(tmp_path):
+    # Foxglove's own MCAP reader (its summary and indexes, and a plain scan of the records)
+    # with its ROS 2 decoder (it parses the ros2msg schemas itself): the same messages as
+    # rosbags; the rosbag2 metadata record agrees with the file's statistics.
+    from mcap.reader import NonSeekingReader, make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from ruamel.yaml import YAML
+
+    bag = batch_bag(tmp_path, scenario(publish_rate_hz=10), 2.0)
+    _, by_rosbags = read_bag(bag, Stores.ROS2_JAZZY)
+    with open(bag, "rb") as f:
+        r = make_reader(f, decoder_factories=[DecoderFactory()])
+        assert r.get_header().profile == "ros2"
+        summary = r.get_summary()
+        decoded = {}
+        for schema, channel, message, m in r.iter_decoded_messages(log_time_order=False):
+            assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+            assert "offered_qos_profiles" in channel.metadata
+            decoded.setdefault(channel.topic, []).append(m)
+        (meta,) = list(r.iter_metadata())
+    with open(bag, "rb") as f:
+        scanned = sum(1 for _ in NonSeekingReader(f).iter_messages())
+    assert set(decoded) == set(by_rosbags)
+    for topic, msgs in decoded.items():
+        def plain(m):
+            if hasattr(m, "__slots__"):
+                return {k: plain(getattr(m, k)) for k in m.__slots__}
+            if isinstance(m, (list, tuple)):
+                return [plain(x) for x in m]
+            return m
+        # Both readers give the bag's order within a topic: the same values, field by field.
+        assert [plain(m) for m in msgs] == [as_plain(m) for m in by_rosbags[topic]], topic
+    counts = summary.statistics.channel_message_counts
+    assert scanned == summary.statistics.message_count == sum(len(v) for v in decoded.values())
+    assert meta.name == "rosbag2"
+    info = YAML(typ="safe").load(meta.metadata["serialized_metadata"])
+    assert info["version"] == 9 and info["storage_identifier"] == "mcap"
+    assert info["message_count"] == summary.statistics.message_count
+    by_topic = {t["topic_metadata"]["name"]: t for t in info["topics_with_message_count"]}
+    for cid, channel in summary.channels.items():
+        t = by_topic[channel.topic]
+        assert t["message_count"] == counts[cid]
+        assert t["topic_metadata"]["type"] == summary.schemas[channel.schema_id].name
+    assert info["duration"]["nanoseconds"] == summary.statistics.message_end_time - summary.statistics.message_start_time

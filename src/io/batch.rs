@@ -14,8 +14,8 @@
 //! The table (CSV, or `.npy`: a NumPy structured array with one float64 field per
 //! column, named and ordered as the CSV header, flags as 0.0 / 1.0; see
 //! `crate::io::output::npy`). CSV floats are the shortest text that reads back to the
-//! same bits. MCAP: a rosbag2 file of what the node publishes at its publish rate (see
-//! `crate::io::output::bag`).
+//! same bits. MCAP: a rosbag2 file of what the node publishes, the state at its publish
+//! rate, with no controller (see `crate::io::output::recorder`; `--every` does not apply).
 //!
 //! Columns (one header line, then one row per written step; SI units, radians):
 //! - `t`: time, s

@@ -38,6 +38,9 @@ def load(path: Path, namespace: str | None = None, distro: str = "jazzy", thrust
     path = Path(path)
     if path.suffix == ".csv":
         return load_csv(path)
+    if path.suffix == ".npy":
+        raw = np.load(path)  # the batch table as a structured array, named as the CSV
+        return {name: np.atleast_1d(raw[name]) for name in raw.dtype.names}
     run = load_bag(path, namespace, distro)
     for i, name in enumerate(thruster_names):
         if f"cmd_{i}" in run:
@@ -293,7 +296,7 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("run", type=Path, help="rosbag2 directory (MCAP or sqlite3) or batch CSV")
+    ap.add_argument("run", type=Path, help="rosbag2 directory or .mcap file, or a batch CSV or .npy")
     ap.add_argument("--out", type=Path, default=Path("plots"), help="directory for the PNGs")
     ap.add_argument("--namespace", help="vessel namespace in the bag, e.g. otter")
     ap.add_argument("--distro", choices=("jazzy", "humble"), default="jazzy")

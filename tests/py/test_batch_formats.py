@@ -92,3 +92,15 @@ def test_unknown_format_is_refused_with_the_choices(tmp_path):
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2
     assert "--format" in r.stderr and "csv, npy, mcap" in r.stderr
+
+
+def test_plot_tool_reads_the_npy_as_the_csv(tmp_path):
+    import loop_support  # noqa: F401  (puts tools/ on sys.path)
+    import plot
+
+    csv = run(tmp_path, "default", 3.0, "csv")
+    npy = run(tmp_path, "default", 3.0, "npy")
+    a, b = plot.load(csv), plot.load(npy)
+    assert list(a) == list(b)
+    for name in a:
+        assert np.array_equal(a[name], b[name], equal_nan=True), name

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+mod dynamics_support;
+use dynamics_support::read_csv;
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::io::batch::{self, BatchArgs};
 
@@ -38,9 +40,8 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
         out.display()
     )))
     .unwrap();
-    let text = std::fs::read_to_string(&out).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let table = read_csv(&out);
+    let header: Vec<&str> = table.header.iter().map(String::as_str).collect();
     let mut expected: Vec<String> = "t,N,E,D,phi,theta,psi,u,v,w,p,q,r"
         .split(',')
         .map(String::from)
@@ -76,9 +77,7 @@ fn writes_the_documented_columns_and_follows_the_timeline() {
     unique.sort();
     unique.dedup();
     assert_eq!(unique.len(), header.len());
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = &table.rows;
     // 100 Hz for 30 s, every 10th step, plus the t = 0 row.
     assert_eq!(rows.len(), 301);
     assert!(rows.iter().all(|r| r.len() == header.len()));

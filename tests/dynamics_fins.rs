@@ -5,6 +5,9 @@
 
 use std::path::Path;
 
+mod dynamics_support;
+use dynamics_support::parse_csv;
+
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::Environment;
@@ -178,20 +181,10 @@ fn scenarios_command_fins_by_name_and_refuse_unknown_ones() {
     );
     let mut out = Vec::new();
     vessel_sim::io::batch::run(&s, 2.0, 100, &mut out).unwrap();
-    let csv = String::from_utf8(out).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == "rudder_deflection")
-        .unwrap();
-    assert_eq!(header[col + 1], "stern_planes_deflection");
-    let last: Vec<f64> = lines
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|x| x.parse().unwrap())
-        .collect();
+    let table = parse_csv(&String::from_utf8(out).unwrap(), "batch output").unwrap();
+    let col = table.col("rudder_deflection");
+    assert_eq!(table.header[col + 1], "stern_planes_deflection");
+    let last = table.rows.last().unwrap();
     assert_eq!(last[0], 2.0);
     // The closed-form lag (T = 0.1 s): toward +10 deg from rest for 1 s, then toward the
     // event's -10 deg (rudder) and +5 deg (planes) for 1 s.

@@ -6,7 +6,7 @@
 
 mod dynamics_support;
 
-use dynamics_support::shared_dir;
+use dynamics_support::{read_csv, shared_dir};
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::Environment;
 use vessel_sim::model::simulator::{Commands, Simulator, State};
@@ -14,20 +14,14 @@ use vessel_sim::model::Vector6;
 
 /// The last row of the reference trajectory: t, x, y, z, phi, theta, psi, u, ...
 fn reference_row(t_s: f64) -> Vec<f64> {
-    let path = shared_dir().join("data/fossen/traj_otter_n100_100_nocurrent.csv");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let table = read_csv(&shared_dir().join("data/fossen/traj_otter_n100_100_nocurrent.csv"));
     assert_eq!(
-        &header[..8],
+        &table.header[..8],
         &["t", "x", "y", "z", "phi", "theta", "psi", "u"]
     );
-    lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse::<f64>().unwrap())
-                .collect::<Vec<_>>()
-        })
+    table
+        .rows
+        .into_iter()
         .find(|row| (row[0] - t_s).abs() < 1e-9)
         .unwrap()
 }
@@ -94,18 +88,8 @@ fn otter_reaches_pvs_steady_speed_and_distance() {
 /// With its propellers stopped it stays where it is.
 #[test]
 fn consistent_otter_reaches_mss_steady_speed_and_rests_when_stopped() {
-    let path = shared_dir().join("data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let iu = header.iter().position(|h| *h == "u").unwrap();
-    let last: Vec<f64> = text
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    let u_mss = last[iu];
+    let mss = read_csv(&shared_dir().join("data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv"));
+    let u_mss = mss.rows.last().unwrap()[mss.col("u")];
     for (speed, expect) in [(100.0, Some(u_mss)), (0.0, None)] {
         let loaded = VesselConfig::from_catalogue("otter_consistent")
             .unwrap()

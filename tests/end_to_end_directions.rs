@@ -13,8 +13,8 @@ use vessel_sim::model::simulator::{Commands, Simulator, State};
 use vessel_sim::model::vessel::Restoring;
 use vessel_sim::model::Vector6;
 
-mod shared_data;
-use shared_data::shared_dir;
+mod dynamics_support;
+use dynamics_support::{parse_csv, shared_dir, Table};
 
 const RHO_WATER: f64 = 1025.0;
 const G: f64 = 9.81;
@@ -35,29 +35,11 @@ fn yaml(vessel: &str, rate_hz: f64, yaw_deg: f64, environment: &str) -> String {
     )
 }
 
-/// The CSV of a batch run, as (header, rows).
-fn batch_csv(s: &Scenario, duration_s: f64, every: usize) -> (Vec<String>, Vec<Vec<f64>>) {
+/// The CSV of a batch run.
+fn batch_csv(s: &Scenario, duration_s: f64, every: usize) -> Table<f64> {
     let mut buf = Vec::new();
     batch::run(s, duration_s, every, &mut buf).unwrap();
-    let text = String::from_utf8(buf).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
-
-fn col(header: &[String], name: &str) -> usize {
-    header
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name}"))
+    parse_csv(&String::from_utf8(buf).unwrap(), "batch output").unwrap()
 }
 
 /// Step a vessel held at `eta` (velocity zero, heading fixed) for `n` steps; returns each
@@ -161,18 +143,19 @@ fn wind_drives_the_vessel_downwind_and_the_csv_shows_where_the_air_goes() {
     for (yaw, from) in [(0.0f64, 0.0f64), (0.0, 90.0), (90.0, 0.0), (45.0, 225.0)] {
         let env = format!("  wind: {{speed_mps: 15.0, direction_from_deg: {from}}}\n");
         let s = scenario(&yaml("otter_consistent", 20.0, yaw, &env));
-        let (h, rows) = batch_csv(&s, 20.0, 20);
+        let h = batch_csv(&s, 20.0, 20);
+        let rows = &h.rows;
         let last = rows.last().unwrap();
         let to = (from + 180.0).to_radians();
         let (tn, te) = (to.cos(), to.sin());
         // Wind velocity columns: the air moves TO (opposite of FROM), at 15 m/s.
-        let (wn, we) = (last[col(&h, "wind_vel_N")], last[col(&h, "wind_vel_E")]);
+        let (wn, we) = (last[h.col("wind_vel_N")], last[h.col("wind_vel_E")]);
         assert!(
             (wn - 15.0 * tn).abs() < 1e-9 && (we - 15.0 * te).abs() < 1e-9,
             "yaw {yaw} from {from}: wind_vel ({wn}, {we})"
         );
         // Displacement over ground after 20 s: downwind, mostly.
-        let (dn, de) = (last[col(&h, "N")], last[col(&h, "E")]);
+        let (dn, de) = (last[h.col("N")], last[h.col("E")]);
         let d = (dn * dn + de * de).sqrt();
         let along = (dn * tn + de * te) / d;
         println!("wind yaw {yaw} from {from}: moved {d:.2} m, cos to downwind {along:.4}");
@@ -192,15 +175,16 @@ fn a_free_vessel_is_carried_toward_where_the_current_flows() {
     for (to, yaw) in [(90.0f64, 0.0), (90.0, 135.0), (200.0, 90.0)] {
         let env = format!("  current: {{speed_mps: 0.5, direction_to_deg: {to}}}\n");
         let s = scenario(&yaml("otter_consistent", 20.0, yaw, &env));
-        let (h, rows) = batch_csv(&s, 200.0, 20);
+        let h = batch_csv(&s, 200.0, 20);
+        let rows = &h.rows;
         let (a, b) = (&rows[rows.len() - 11], &rows[rows.len() - 1]);
         let dt = b[0] - a[0];
         let (vn, ve) = (
-            (b[col(&h, "N")] - a[col(&h, "N")]) / dt,
-            (b[col(&h, "E")] - a[col(&h, "E")]) / dt,
+            (b[h.col("N")] - a[h.col("N")]) / dt,
+            (b[h.col("E")] - a[h.col("E")]) / dt,
         );
         let tor = to.to_radians();
-        let (cn, ce) = (b[col(&h, "current_vel_N")], b[col(&h, "current_vel_E")]);
+        let (cn, ce) = (b[h.col("current_vel_N")], b[h.col("current_vel_E")]);
         assert!(
             (cn - 0.5 * tor.cos()).abs() < 1e-9 && (ce - 0.5 * tor.sin()).abs() < 1e-9,
             "to {to}: current_vel ({cn}, {ce})"
@@ -215,11 +199,12 @@ fn a_free_vessel_is_carried_toward_where_the_current_flows() {
     // The plain case of the brief: to East, current_vel_E > 0 and the craft moves East.
     let env = "  current: {speed_mps: 0.5, direction_to_deg: 90.0}\n";
     let s = scenario(&yaml("otter_consistent", 20.0, 0.0, env));
-    let (h, rows) = batch_csv(&s, 100.0, 20);
+    let h = batch_csv(&s, 100.0, 20);
+    let rows = &h.rows;
     let last = rows.last().unwrap();
-    assert!(last[col(&h, "current_vel_E")] > 0.49);
-    assert!(last[col(&h, "E")] > 40.0, "E = {}", last[col(&h, "E")]);
-    assert!(last[col(&h, "N")].abs() < 1.0, "N = {}", last[col(&h, "N")]);
+    assert!(last[h.col("current_vel_E")] > 0.49);
+    assert!(last[h.col("E")] > 40.0, "E = {}", last[h.col("E")]);
+    assert!(last[h.col("N")].abs() < 1.0, "N = {}", last[h.col("N")]);
 }
 
 // ---------------------------------------------------------------------------------------

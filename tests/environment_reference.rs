@@ -13,31 +13,12 @@ use vessel_sim::model::environment::wind_coefficients::{
 };
 use vessel_sim::model::Vector6;
 
-mod shared_data;
-use shared_data::shared_dir as shared;
+mod dynamics_support;
+use dynamics_support::{read_text_csv, shared_dir as shared, Table};
 
-/// (header, rows) of a CSV file in shared/data/fossen.
-fn csv(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let path = shared().join("data/fossen").join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
-        .collect();
-    (header, rows)
-}
-
-fn col(header: &[String], name: &str) -> usize {
-    header
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name}"))
+/// A CSV file in shared/data/fossen, as text cells (some columns are names).
+fn csv(name: &str) -> Table<String> {
+    read_text_csv(&shared().join("data/fossen").join(name))
 }
 
 fn num(s: &str) -> f64 {
@@ -50,7 +31,8 @@ fn rel_close(a: f64, b: f64, tol: f64) -> bool {
 
 #[test]
 fn spectra_equal_mss_wave_spectrum() {
-    let (h, rows) = csv("wave_spectra_mss.csv");
+    let h = csv("wave_spectra_mss.csv");
+    let rows = &h.rows;
     let w0 = 2.0 * PI / 9.0;
     let cases = [
         (
@@ -78,11 +60,11 @@ fn spectra_equal_mss_wave_spectrum() {
             WaveSpectrum::jonswap_fetch(15.0, 100e3).unwrap(),
         ),
     ];
-    let iw = col(&h, "omega_rad_s");
+    let iw = h.col("omega_rad_s");
     for (name, s) in &cases {
-        let ic = col(&h, name);
+        let ic = h.col(name);
         let mut worst: f64 = 0.0;
-        for r in &rows {
+        for r in rows {
             let (w, expect) = (num(&r[iw]), num(&r[ic]));
             let got = s.density(w);
             worst = worst.max((got - expect).abs() / expect.abs().max(1e-300));
@@ -98,8 +80,8 @@ fn spectra_equal_mss_wave_spectrum() {
         ("Amp_type3_dw0p05", &cases[0].1),
         ("Amp_type7_dw0p05", &cases[2].1),
     ] {
-        let ic = col(&h, name);
-        for r in &rows {
+        let ic = h.col(name);
+        for r in rows {
             let w = num(&r[iw]);
             assert!(rel_close(
                 (2.0 * s.density(w) * 0.05).sqrt(),
@@ -112,15 +94,16 @@ fn spectra_equal_mss_wave_spectrum() {
 
 #[test]
 fn encounter_frequency_equals_mss_encounter() {
-    let (h, rows) = csv("encounter_frequency_mss.csv");
+    let h = csv("encounter_frequency_mss.csv");
+    let rows = &h.rows;
     let (iw, iu, ic, ie) = (
-        col(&h, "omega_rad_s"),
-        col(&h, "U_m_s"),
-        col(&h, "chi_deg"),
-        col(&h, "omega_e_rad_s"),
+        h.col("omega_rad_s"),
+        h.col("U_m_s"),
+        h.col("chi_deg"),
+        h.col("omega_e_rad_s"),
     );
     assert!(rows.len() > 100);
-    for r in &rows {
+    for r in rows {
         let got = encounter_frequency(num(&r[iw]), num(&r[iu]), num(&r[ic]).to_radians());
         let expect = num(&r[ie]);
         assert!(
@@ -171,10 +154,11 @@ fn sampled_wind_load(vessel_yaml: &str, speed: f64, gamma_deg: f64) -> Vector6 {
 
 #[test]
 fn blendermann_equals_mss_blendermann94() {
-    let (h, rows) = csv("wind_blendermann94_mss.csv");
-    let c = |n: &str| col(&h, n);
+    let h = csv("wind_blendermann94_mss.csv");
+    let rows = &h.rows;
+    let c = |n: &str| h.col(n);
     let mut checked = 0;
-    for r in &rows {
+    for r in rows {
         let (b, v) = blendermann_case(&r[c("case")]);
         assert_eq!(num(&r[c("V_r_m_s")]), v);
         let gamma_deg = num(&r[c("gamma_r_deg")]);
@@ -258,10 +242,11 @@ fn isherwood_equals_mss_isherwood72() {
     let yaml = "coefficients: {model: isherwood, beam_m: 30, superstructure_lateral_area_m2: 100, \
                 lateral_perimeter_m: 100, lateral_centroid_from_bow_m: 50, mast_groups: 2}\n\
                 frontal_area_m2: 300\nlateral_area_m2: 900\nlength_overall_m: 100\n";
-    let (h, rows) = csv("wind_isherwood72_mss.csv");
-    let c = |n: &str| col(&h, n);
+    let h = csv("wind_isherwood72_mss.csv");
+    let rows = &h.rows;
+    let c = |n: &str| h.col(n);
     assert_eq!(rows.len(), 19);
-    for r in &rows {
+    for r in rows {
         let g = num(&r[c("gamma_r_deg")]);
         let v = num(&r[c("V_r_m_s")]);
         let [cx, cy, cn] = ish.coefficients_half(g.to_radians());

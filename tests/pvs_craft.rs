@@ -11,7 +11,7 @@ mod dynamics_support;
 
 use std::path::Path;
 
-use dynamics_support::{mat6, rel_err, vec6};
+use dynamics_support::{mat6, read_csv, rel_err, vec6};
 use vessel_sim::config::vessel::{LoadedVessel, VesselConfig};
 use vessel_sim::model::environment::{Environment, EnvironmentSample};
 use vessel_sim::model::kinematics::rotation_zyx;
@@ -41,22 +41,6 @@ fn floats(v: &serde_json::Value) -> Vec<f64> {
         .iter()
         .map(|x| x.as_f64().unwrap())
         .collect()
-}
-
-/// A PVS trajectory file: header names and rows (the first line is a comment).
-fn trajectory_csv(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(data_path(name)).unwrap();
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 /// PVS's actuator vector as (thruster speeds, fin angles): for the AUVs [fins (rad)...,
@@ -146,7 +130,9 @@ fn one_step_equals_pvs(name: &str) -> f64 {
 type Samples = Vec<(f64, Vector6, Vector6)>;
 
 fn run_case(name: &str, case: &str) -> (Vec<Vec<f64>>, Samples) {
-    let (header, rows) = trajectory_csv(&format!("traj_{name}_{case}_pvs.csv"));
+    // A PVS trajectory file: its first line is a comment (the inputs held).
+    let table = read_csv(&data_path(&format!("traj_{name}_{case}_pvs.csv")));
+    let (header, rows) = (table.header, table.rows);
     assert_eq!(
         &header[..13],
         &["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]

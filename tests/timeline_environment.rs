@@ -3,6 +3,9 @@
 
 use std::path::Path;
 
+mod dynamics_support;
+use dynamics_support::parse_csv;
+
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::io::batch;
 
@@ -20,17 +23,12 @@ environment:
 ";
 
 fn columns(text: &str, names: &[&str]) -> Vec<Vec<f64>> {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let idx: Vec<usize> = names
+    let table = parse_csv(text, "batch output").unwrap();
+    let idx: Vec<usize> = names.iter().map(|n| table.col(n)).collect();
+    table
+        .rows
         .iter()
-        .map(|n| header.iter().position(|h| h == n).unwrap())
-        .collect();
-    lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            idx.iter().map(|&i| v[i]).collect()
-        })
+        .map(|v| idx.iter().map(|&i| v[i]).collect())
         .collect()
 }
 

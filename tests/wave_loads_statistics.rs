@@ -5,11 +5,13 @@
 // DOF-indexed tables side by side read clearer with indices.
 #![allow(clippy::needless_range_loop)]
 
+mod dynamics_support;
 mod rao_support;
 
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+use dynamics_support::read_csv;
 use rao_support::{repo_config, shared_dir};
 use vessel_sim::config::rao_files::read_mss_json;
 use vessel_sim::model::environment::rao::{Complex, RaoTable, VesselRaos};
@@ -354,14 +356,12 @@ fn newman_form_equals_the_double_sum() {
 #[test]
 fn encounter_frequency_matches_mss_and_arises_from_motion() {
     // Eq. (25) against MSS's encounter.m.
-    let csv = std::fs::read_to_string(shared_dir().join("data/fossen/encounter_frequency_mss.csv"))
-        .unwrap();
-    for line in csv.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+    let mss = read_csv(&shared_dir().join("data/fossen/encounter_frequency_mss.csv"));
+    for v in &mss.rows {
         let we = encounter_frequency(v[0], v[1], v[2].to_radians());
         assert!(
             (we - v[3]).abs() <= 1e-12 * v[3].abs().max(1.0),
-            "{line}: {we}"
+            "{v:?}: {we}"
         );
     }
     // A craft sailing at U through one component: the load's zero crossings count omega_e.

@@ -178,6 +178,19 @@ mod tests {
     }
 
     #[test]
+    fn a_published_pose_reads_back_as_its_eta() {
+        // eta -> (position, attitude) as published -> eta_in: the same eta, both conventions.
+        let eta = crate::model::Vector6::new(12.0, -7.0, 0.4, 0.05, -0.1, 2.2);
+        let q = crate::model::kinematics::quaternion_from_euler(eta[3], eta[4], eta[5]);
+        for convention in [FrameConvention::EnuFlu, FrameConvention::NedFrd] {
+            let f = Frames::new(convention);
+            let pos = f.world_vec(&V3::new(eta[0], eta[1], eta[2]));
+            let back = f.eta_in(&pos, &f.attitude(&q));
+            assert!((back - eta).abs().max() < 1e-12, "{convention:?}: {back:?}");
+        }
+    }
+
+    #[test]
     fn vectors_flip_as_rep103_says() {
         let f = Frames::new(FrameConvention::EnuFlu);
         let w = f.world_vec(&V3::new(1.0, 2.0, 3.0));

@@ -246,6 +246,10 @@ fn craft_far_apart_sail_as_single_runs_in_the_same_sea() {
     }
     let f = fleet(&text);
     let mut world = f.build_world().unwrap();
+    // The two Otters share one copy of their RAO tables; the supply vessel has its own.
+    let raos = |i: usize| world.vessel(i).hull().raos().unwrap().clone();
+    assert!(std::sync::Arc::ptr_eq(&raos(0), &raos(1)));
+    assert!(!std::sync::Arc::ptr_eq(&raos(0), &raos(2)));
     let mut singles: Vec<_> = craft
         .iter()
         .map(|(_, vessel, n, e, yaw, speed)| {

@@ -322,7 +322,13 @@ impl FleetScenario {
                 sensor_seed: Rng::for_source(file.simulation.seed, &format!("vessel/{}", m.name))
                     .next_u64(),
             };
-            let scenario = Scenario::build_vessel(&file, parts, origin, text, base_dir)?;
+            let mut scenario = Scenario::build_vessel(&file, parts, origin, text, base_dir)?;
+            if let Some(o) = members.iter().find(|o: &&FleetMember| {
+                o.scenario.vessel.origin == scenario.vessel.origin
+                    && o.scenario.vessel.prefix == scenario.vessel.prefix
+            }) {
+                scenario.share_raos_with(&o.scenario);
+            }
             let radius = match (
                 m.bounding_radius_m,
                 scenario.vessel.config.bounding_radius_m,

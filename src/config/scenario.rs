@@ -904,6 +904,15 @@ impl Scenario {
         Ok(self.simulator_in(env))
     }
 
+    /// Take `other`'s RAO tables when both vessels come from the same file (a fleet of one
+    /// type then holds one copy, and its craft share one prepared table per sea).
+    pub(crate) fn share_raos_with(&mut self, other: &Scenario) {
+        let (a, b) = (&self.vessel, &other.vessel);
+        if a.origin == b.origin && a.prefix == b.prefix && a.text == b.text {
+            self.raos.clone_from(&other.raos);
+        }
+    }
+
     /// What this vessel's hull brings to a shared environment (model::world): its wind
     /// coefficients, zero-speed current load and RAO tables.
     pub fn build_hull_loads(&self) -> Result<HullLoads, ConfigError> {

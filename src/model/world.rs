@@ -154,6 +154,14 @@ pub fn closest_point_of_approach(
     (t, (p + v * t).norm())
 }
 
+/// Two hulls with the same RAO tables (one vessel file): one prepared copy serves both.
+fn shares_tables(a: &HullLoads, b: &HullLoads) -> bool {
+    match (a.raos(), b.raos()) {
+        (Some(x), Some(y)) => std::sync::Arc::ptr_eq(x, y),
+        _ => false,
+    }
+}
+
 /// The shared environment, the clock and the craft.
 pub struct World {
     environment: Environment,
@@ -226,7 +234,12 @@ impl World {
             s.time_s = self.time_s();
             simulator.set_state(s);
         }
-        hull.prepare(&self.environment);
+        let like = self
+            .vessels
+            .iter()
+            .map(|v| &v.hull)
+            .find(|h| shares_tables(h, &hull));
+        hull.prepare_like(&self.environment, like);
         let n = simulator.thrusters().len();
         let commands = Commands {
             tau_body: Vector6::zeros(),
@@ -304,7 +317,8 @@ impl World {
         let c = &mut self.vessels[i].commands;
         c.tau_body = commands.tau_body;
         c.thruster_speed.clone_from(&commands.thruster_speed);
-        c.thruster_angle_rad.clone_from(&commands.thruster_angle_rad);
+        c.thruster_angle_rad
+            .clone_from(&commands.thruster_angle_rad);
         c.fin_angle_rad.clone_from(&commands.fin_angle_rad);
     }
 
@@ -315,8 +329,14 @@ impl World {
     /// (this allocates; it is not a per-step call).
     pub fn replace_environment(&mut self, environment: Environment) {
         self.environment = environment;
-        for v in &mut self.vessels {
-            v.hull.prepare(&self.environment);
+        for i in 0..self.vessels.len() {
+            let (done, rest) = self.vessels.split_at_mut(i);
+            let hull = &mut rest[0].hull;
+            let like = done
+                .iter()
+                .map(|v| &v.hull)
+                .find(|h| shares_tables(h, hull));
+            hull.prepare_like(&self.environment, like);
         }
     }
 

@@ -117,6 +117,20 @@ impl HullLoads {
         };
     }
 
+    /// Prepare for `environment`'s sea, taking the tables of `like` if it is a hull with the
+    /// same RAO tables already prepared for that sea (one copy for craft of one type).
+    pub fn prepare_like(&mut self, environment: &Environment, like: Option<&HullLoads>) {
+        match (like, &self.raos) {
+            (Some(other), Some(mine))
+                if other.waves.is_some()
+                    && other.raos.as_ref().is_some_and(|r| Arc::ptr_eq(r, mine)) =>
+            {
+                self.waves = other.waves.clone();
+            }
+            _ => self.prepare(environment),
+        }
+    }
+
     /// As `Environment::current_via_relative_velocity` for this hull: false when it takes
     /// the current as the zero-speed coefficient load instead.
     pub fn current_via_relative_velocity(&self) -> bool {

@@ -60,22 +60,24 @@ struct Run {
 /// heading cell per direction and step, a sea of N frequencies x M directions needs M
 /// look-ups, not N M) in sums the compiler vectorises.
 #[derive(Clone, Debug)]
+/// The tables are shared (`Arc`) between clones: craft of one type in one sea read one copy
+/// (a few MB for a fine table), each clone with its own scratch.
 pub struct WaveLoadModel {
     raos: Arc<VesselRaos>,
     /// The components given to `new` (for `evaluate`; `evaluate_in` takes the sea's own).
-    field: WaveField,
+    field: Arc<WaveField>,
     n_headings: usize,
-    runs: Vec<Run>,
-    force_re: Vec<f64>,
-    force_im: Vec<f64>,
-    drift: Vec<f64>,
+    runs: Arc<[Run]>,
+    force_re: Arc<[f64]>,
+    force_im: Arc<[f64]>,
+    drift: Arc<[f64]>,
     has_drift: bool,
     /// Scratch for A_k e^{i theta_k} (allocated once, in `new`), in the components' order.
     re: Vec<f64>,
     im: Vec<f64>,
     /// When the sea's components are not grouped by direction: the component behind each
     /// place of the grouped order, and the phasors gathered into that order.
-    order: Option<Vec<usize>>,
+    order: Option<Arc<[usize]>>,
     grouped_re: Vec<f64>,
     grouped_im: Vec<f64>,
 }
@@ -150,18 +152,18 @@ impl WaveLoadModel {
         }
         Self {
             raos,
-            field: WaveField::from_components(components.to_vec()),
+            field: Arc::new(WaveField::from_components(components.to_vec())),
             n_headings: nh,
-            runs,
-            force_re,
-            force_im,
-            drift,
+            runs: runs.into(),
+            force_re: force_re.into(),
+            force_im: force_im.into(),
+            drift: drift.into(),
             has_drift,
             re: vec![0.0; components.len()],
             im: vec![0.0; components.len()],
             grouped_re: vec![0.0; if identity { 0 } else { components.len() }],
             grouped_im: vec![0.0; if identity { 0 } else { components.len() }],
-            order: (!identity).then_some(order),
+            order: (!identity).then(|| order.into()),
         }
     }
 
@@ -199,7 +201,7 @@ impl WaveLoadModel {
                 .grouped_re
                 .iter_mut()
                 .zip(self.grouped_im.iter_mut())
-                .zip(order)
+                .zip(order.iter())
             {
                 *g_re = self.re[k];
                 *g_im = self.im[k];
@@ -252,7 +254,7 @@ impl WaveLoadModel {
         let table = &self.raos.force;
         let mut tau1 = [0.0; DOF];
         let (mut p_re, mut p_im) = ([0.0; DOF], [0.0; DOF]);
-        for r in &self.runs {
+        for r in self.runs.iter() {
             let (j0, j1, v) = table.heading_weight(r.direction_rad - psi);
             let (re, im) = match self.order {
                 None => (&self.re, &self.im),
@@ -684,9 +686,15 @@ mod tests {
             let l = model.evaluate(&comps, t, &eta, &Vector6::zeros());
             assert_eq!(l, model.loads_portable(eta[5]), "loads at step {k}");
             field.phasors_portable(t, eta[0], eta[1], &mut re, &mut im);
-            assert_eq!((re.clone(), im.clone()), (model.re.clone(), model.im.clone()));
+            assert_eq!(
+                (re.clone(), im.clone()),
+                (model.re.clone(), model.im.clone())
+            );
             let z = field.elevation(t, eta[0], eta[1]);
-            assert_eq!(z.to_bits(), field.elevation_portable(t, eta[0], eta[1]).to_bits());
+            assert_eq!(
+                z.to_bits(),
+                field.elevation_portable(t, eta[0], eta[1]).to_bits()
+            );
             assert_eq!(z.to_bits(), sum(&re).to_bits());
         }
     }

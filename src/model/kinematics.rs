@@ -39,6 +39,51 @@ pub fn rotation_and_t_zyx(phi: f64, theta: f64, psi: f64) -> (Matrix3, Matrix3) 
     (rotation_from(phi, theta, psi.sin_cos()), t_from(phi, theta))
 }
 
+/// (sin, cos) of the three zyx Euler angles, evaluated once and shared by R(Theta),
+/// T(Theta) and anything else that reads the same attitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerTrig {
+    /// The angles [phi, theta, psi] (rad) these values belong to.
+    pub angles: [f64; 3],
+    pub phi: (f64, f64),
+    pub theta: (f64, f64),
+    pub psi: (f64, f64),
+}
+
+impl EulerTrig {
+    #[inline]
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        Self {
+            angles: [phi, theta, psi],
+            phi: phi.sin_cos(),
+            theta: theta.sin_cos(),
+            psi: psi.sin_cos(),
+        }
+    }
+
+    /// True if `phi, theta, psi` are these angles to the bit (so the sines and cosines
+    /// can be reused as they are).
+    #[inline]
+    pub fn is_for(&self, phi: f64, theta: f64, psi: f64) -> bool {
+        let [a, b, c] = self.angles;
+        a.to_bits() == phi.to_bits()
+            && b.to_bits() == theta.to_bits()
+            && c.to_bits() == psi.to_bits()
+    }
+
+    /// R(Theta), the same values as `rotation_zyx`.
+    #[inline]
+    pub fn rotation(&self) -> Matrix3 {
+        rotation_from(self.phi, self.theta, self.psi)
+    }
+
+    /// T(Theta), the same values as `t_zyx`.
+    #[inline]
+    pub fn t(&self) -> Matrix3 {
+        t_from(self.phi, self.theta)
+    }
+}
+
 /// R from (sin, cos) of phi, theta, psi.
 #[inline]
 fn rotation_from(
@@ -189,6 +234,11 @@ mod tests {
         let (r3, t3) = rotation_and_t_zyx(phi, theta, psi);
         assert_eq!(r1, r3);
         assert_eq!(t_zyx(phi, theta), t3);
+        let trig = EulerTrig::new(phi, theta, psi);
+        assert_eq!(trig.rotation(), r1);
+        assert_eq!(trig.t(), t3);
+        assert!(trig.is_for(phi, theta, psi) && !trig.is_for(phi, theta, -psi));
+        assert!(!EulerTrig::new(0.0, 0.0, 0.0).is_for(-0.0, 0.0, 0.0));
         let r2 = rotation_from_quaternion(&q);
         assert!((r1 - r2).abs().max() < 1e-14);
         let e = euler_from_quaternion(&q);

@@ -23,8 +23,8 @@ use super::environment::{Environment, EnvironmentSample};
 use super::fins::Fin;
 use super::integrator::{self, Method, Stage};
 use super::kinematics::{
-    euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_and_t_zyx,
-    rotation_from_quaternion, rotation_zyx,
+    euler_from_quaternion, quaternion_dot, quaternion_from_euler, rotation_from_quaternion,
+    rotation_zyx, EulerTrig,
 };
 use super::thrusters::{first_order_decay, Thruster};
 use super::vessel::{current_in_body, AttitudeRepresentation, Restoring, Vessel};
@@ -207,6 +207,9 @@ pub struct Simulator {
     steps: u64,
     method: Method,
     output: StepOutput,
+    /// The sines and cosines of the last step's end attitude (Euler-angle vessels): the
+    /// next step starts there, and reuses them if its angles are the same to the bit.
+    end_trig: Option<EulerTrig>,
 }
 
 impl Simulator {
@@ -254,6 +257,7 @@ impl Simulator {
             step_s,
             method: Method::Rk4,
             output: StepOutput::default(),
+            end_trig: None,
         }
     }
 
@@ -469,25 +473,39 @@ impl Simulator {
         }
         x.fixed_rows_mut::<6>(7).copy_from(&s.nu);
 
-        // Loads reported for this step, at its start state.
-        let rot0 = attitude_rotation(&x, quaternion);
+        // Loads reported for this step, at its start state. The attitude's sines and
+        // cosines are the last step's end values when the angles are the same.
+        let trig0 = match self.end_trig {
+            _ if quaternion => None,
+            Some(t) if t.is_for(x[3], x[4], x[5]) => Some(t),
+            _ => Some(EulerTrig::new(x[3], x[4], x[5])),
+        };
+        let rot0 = match &trig0 {
+            Some(t) => t.rotation(),
+            None => attitude_rotation(&x, true),
+        };
         let omega0 = s.nu.fixed_rows::<3>(3).into_owned();
-        let (nu_c0, _) = current_in_body(&rot0, &current_ned, &omega0);
+        let (nu_c0, nu_c_dot0) = current_in_body(&rot0, &current_ned, &omega0);
+        let nu_r0 = s.nu - nu_c0;
         let vessel = &self.vessel;
         let thrusters = &self.thrusters;
         let steps = &self.thruster_steps;
         let (fins, fin_steps) = (&self.fins, &self.fin_steps);
-        let tau_thrusters0 =
-            thruster_load(thrusters, steps, Stage::Start, h, &s.nu, &(s.nu - nu_c0))
-                + fin_load(fins, fin_steps, Stage::Start, &(s.nu - nu_c0));
+        let thrust0 = thruster_load(thrusters, steps, Stage::Start, h, &s.nu, &nu_r0);
+        let fins0 = fin_load(fins, fin_steps, Stage::Start, &nu_r0);
+        let tau_thrusters0 = thrust0 + fins0;
         let loads = Loads {
             wind: sample.tau_wind,
             waves: sample.tau_waves,
             drift: sample.tau_drift,
-            current: if relative_current {
-                vessel.hydrodynamic_load(&(s.nu - nu_c0)) - vessel.hydrodynamic_load(&s.nu)
-            } else {
+            current: if !relative_current {
                 sample.tau_current
+            } else if same_bits(&nu_r0, &s.nu) {
+                // hydro(nu) - hydro(nu): exactly zero (a non-finite hydro(nu) makes the
+                // step's first derivative, and so its end state, non-finite: refused below).
+                Vector6::zeros()
+            } else {
+                vessel.hydrodynamic_load(&nu_r0) - vessel.hydrodynamic_load(&s.nu)
             },
             thrust: tau_thrusters0 + commands.tau_body,
             environment: Vector6::zeros(),
@@ -496,20 +514,35 @@ impl Simulator {
         // Only a surface G matrix reads eta's angles; in quaternion mode they cost an
         // asin and two atan2 per stage, so they are computed only when needed.
         let needs_angles = matches!(vessel.restoring, Restoring::Surface { .. });
+        let x_start: *const X = &x;
         let rhs = |stage: Stage, x: &X| -> X {
-            let (rot, t_euler) = if quaternion {
+            // The first stage (RK4's and Euler's) is the start state itself: its rotation,
+            // current and actuator loads are the ones computed above.
+            let at_start = stage == Stage::Start && std::ptr::eq(x, x_start);
+            let (rot, t_euler) = if at_start {
+                (rot0, trig0.map_or(Matrix3::zeros(), |t| t.t()))
+            } else if quaternion {
                 (attitude_rotation(x, true), Matrix3::zeros())
             } else {
-                rotation_and_t_zyx(x[3], x[4], x[5])
+                let trig = EulerTrig::new(x[3], x[4], x[5]);
+                (trig.rotation(), trig.t())
             };
             let nu = x.fixed_rows::<6>(7).into_owned();
             let omega = nu.fixed_rows::<3>(3).into_owned();
             let eta = eta_of(x, quaternion, needs_angles, &rot);
-            let (nu_c, nu_c_dot) = current_in_body(&rot, &current_ned, &omega);
+            let (nu_c, nu_c_dot) = if at_start {
+                (nu_c0, nu_c_dot0)
+            } else {
+                current_in_body(&rot, &current_ned, &omega)
+            };
             let nu_r = nu - nu_c;
-            let tau = tau_held
-                + thruster_load(thrusters, steps, stage, h, &nu, &nu_r)
-                + fin_load(fins, fin_steps, stage, &nu_r);
+            let tau = if at_start {
+                tau_held + thrust0 + fins0
+            } else {
+                tau_held
+                    + thruster_load(thrusters, steps, stage, h, &nu, &nu_r)
+                    + fin_load(fins, fin_steps, stage, &nu_r)
+            };
             let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
             let p_dot = rot * nu.fixed_rows::<3>(0);
             let mut dx = X::zeros();
@@ -580,7 +613,13 @@ impl Simulator {
         st.nu = x1.fixed_rows::<6>(7).into_owned();
         st.nu_dot = slope.fixed_rows::<6>(7).into_owned();
         // The thrust reported is the end state's, in the end state's flow.
-        let rot1 = attitude_rotation(&x1, quaternion);
+        let rot1 = if quaternion {
+            attitude_rotation(&x1, true)
+        } else {
+            let trig = EulerTrig::new(x1[3], x1[4], x1[5]);
+            self.end_trig = Some(trig);
+            trig.rotation()
+        };
         let (nu_c1, _) =
             current_in_body(&rot1, &current_ned, &st.nu.fixed_rows::<3>(3).into_owned());
         let nu_r1 = st.nu - nu_c1;
@@ -684,6 +723,14 @@ fn fin_load(fins: &[Fin], steps: &[LagStep], stage: Stage, nu_r: &Vector6) -> Ve
         tau += fin.generalized_force(fs.at(stage), nu_r);
     }
     tau
+}
+
+/// True if `a` and `b` are the same to the bit (+0 and -0 differ).
+#[inline]
+fn same_bits(a: &Vector6, b: &Vector6) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 fn loads_finite(l: &Loads) -> bool {

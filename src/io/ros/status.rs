@@ -6,6 +6,7 @@
 
 use super::commands::Inbox;
 use super::diagnostics::{array, Jitter, Report};
+use super::host::WorldHost;
 use super::messages::{DiagnosticArray, Time};
 use super::vessel::VesselInlets;
 
@@ -209,5 +210,47 @@ fn command_values(v: &VesselInlets, view: &LoopView<'_>) -> Vec<(&'static str, S
         ),
         ("watchdog_trips", v.watchdog.trips.to_string()),
         ("lockstep_timeouts", v.lockstep_timeouts.to_string()),
+    ]
+}
+
+/// Craft `k`'s most critical pair of hulls (smallest clearance at the closest point of
+/// approach, both keeping their velocity over ground), for /diagnostics.
+pub fn encounter_values(
+    host: &dyn WorldHost,
+    vessels: &[VesselInlets],
+    k: usize,
+) -> Vec<(&'static str, String)> {
+    let Some(e) = host.nearest(k).and_then(|e| host.encounters().get(e)) else {
+        return Vec::new();
+    };
+    let other = if e.a == k { e.b } else { e.a };
+    vec![
+        ("nearest_vessel", vessels[other].name.clone()),
+        ("distance_m", format!("{:.3}", e.distance_m)),
+        ("clearance_m", format!("{:.3}", e.clearance_m)),
+        ("cpa_time_s", format!("{:.3}", e.t_cpa_s)),
+        ("cpa_distance_m", format!("{:.3}", e.d_cpa_m)),
+        ("cpa_clearance_m", format!("{:.3}", e.cpa_clearance_m)),
+        ("overlapping", e.overlapping.to_string()),
+        ("overlaps", host.overlap_count(k).to_string()),
+    ]
+}
+
+/// Hull overlaps begun since the start (every pair) and the smallest clearance now.
+pub fn fleet_values(host: &dyn WorldHost) -> Vec<(&'static str, String)> {
+    let e = host.encounters();
+    if e.is_empty() {
+        return Vec::new();
+    }
+    let min = e
+        .iter()
+        .map(|e| e.clearance_m)
+        .fold(f64::INFINITY, f64::min);
+    vec![
+        (
+            "hull_overlaps",
+            e.iter().map(|e| e.overlaps).sum::<u64>().to_string(),
+        ),
+        ("min_clearance_m", format!("{min:.3}")),
     ]
 }

@@ -487,48 +487,6 @@ impl Loop {
         self.out.send(OutMsg::State(stamp, Box::new(crafts)));
     }
 
-    /// Craft `k`'s most critical pair of hulls (smallest clearance at the closest point of
-    /// approach, both keeping their velocity over ground), for /diagnostics.
-    fn encounter_values(&self, k: usize) -> Vec<(&'static str, String)> {
-        let Some(e) = self
-            .host
-            .nearest(k)
-            .and_then(|e| self.host.encounters().get(e))
-        else {
-            return Vec::new();
-        };
-        let other = if e.a == k { e.b } else { e.a };
-        vec![
-            ("nearest_vessel", self.vessels[other].name.clone()),
-            ("distance_m", format!("{:.3}", e.distance_m)),
-            ("clearance_m", format!("{:.3}", e.clearance_m)),
-            ("cpa_time_s", format!("{:.3}", e.t_cpa_s)),
-            ("cpa_distance_m", format!("{:.3}", e.d_cpa_m)),
-            ("cpa_clearance_m", format!("{:.3}", e.cpa_clearance_m)),
-            ("overlapping", e.overlapping.to_string()),
-            ("overlaps", self.host.overlap_count(k).to_string()),
-        ]
-    }
-
-    /// Hull overlaps begun since the start (every pair) and the smallest clearance now.
-    fn fleet_values(&self) -> Vec<(&'static str, String)> {
-        let e = self.host.encounters();
-        if e.is_empty() {
-            return Vec::new();
-        }
-        let min = e
-            .iter()
-            .map(|e| e.clearance_m)
-            .fold(f64::INFINITY, f64::min);
-        vec![
-            (
-                "hull_overlaps",
-                e.iter().map(|e| e.overlaps).sum::<u64>().to_string(),
-            ),
-            ("min_clearance_m", format!("{min:.3}")),
-        ]
-    }
-
     fn publish_diagnostics(&self, stats: &mut Stats, r: &mut Run, tb: Timebase) {
         let wall = r.last_diag.0.elapsed().as_secs_f64();
         let rtf = (r.tick - r.last_diag.1) as f64 * tb.step_s / wall;
@@ -550,7 +508,7 @@ impl Loop {
             publish_failures: self.out.failures.load(Ordering::Relaxed),
             max_publish_us: f64::from_bits(self.max_publish_us.load(Ordering::Relaxed)),
             realtime_priority: &self.realtime,
-            fleet: self.fleet_values(),
+            fleet: status::fleet_values(&*self.host),
         };
         let crafts: Vec<CraftView<'_>> = self
             .vessels
@@ -567,7 +525,7 @@ impl Loop {
                         .collect::<Vec<_>>()
                         .join(" ")
                 }),
-                encounter: self.encounter_values(k),
+                encounter: status::encounter_values(&*self.host, &self.vessels, k),
                 overlapping: self
                     .host
                     .nearest(k)

@@ -214,9 +214,46 @@ fn shards_merge_to_one_machines_table_and_a_rerun_is_bit_identical() {
         }
         shards.push((name, t));
     }
-    // Merged in any order: the one machine's table.
+    // Merged in any order: the one machine's table, complete.
     shards.reverse();
-    assert_eq!(merge(&shards).unwrap(), table);
+    let all = merge(&shards).unwrap();
+    assert_eq!((all.runs, all.missing.len()), (Some(18), 0));
+    assert_eq!(all.complete().unwrap(), table);
+    // The last shard missing: its runs are named (the highest id among them), the merge refused.
+    let two = merge(&shards[1..]).unwrap();
+    assert_eq!(two.missing, vec![2, 5, 8, 11, 14, 17]);
+    let e = two.complete().unwrap_err();
+    assert!(
+        e.contains("6 of the sweep's 18 runs") && e.contains("14, 17") && e.contains("--shard 3/3"),
+        "{e}"
+    );
+    // On the command line: refused, or with --partial written with what there is.
+    let paths: Vec<String> = (1..=2)
+        .map(|i| {
+            let p = dir.join(format!("shard{i}/summary-{i}-of-3.csv"));
+            p.display().to_string()
+        })
+        .collect();
+    let merged = dir.join("merged.csv");
+    let cmd = format!("merge {} {} --out {}", paths[0], paths[1], merged.display());
+    let e = sweep::main(&args(&cmd)).unwrap_err();
+    assert!(e.contains("--shard 3/3") && e.contains("--partial"), "{e}");
+    assert!(!merged.exists());
+    sweep::main(&args(&format!("{cmd} --partial"))).unwrap();
+    let partial = std::fs::read_to_string(&merged).unwrap();
+    assert_eq!(partial.lines().count(), 1 + 12);
+    // A table of a sweep with another run count, the same columns: refused.
+    let mut recount = shards[0].clone();
+    recount.1 = recount
+        .1
+        .lines()
+        .map(|l| l.replacen(",18,", ",19,", 1) + "\n")
+        .collect();
+    let e = merge(&[shards[1].clone(), recount]).unwrap_err();
+    assert!(
+        e.contains("a sweep of 19 runs") && e.contains("not the same sweep"),
+        "{e}"
+    );
     // Tables of another sweep are refused.
     let other = vec![
         shards[0].clone(),

@@ -76,6 +76,7 @@ def test_summary_metrics_equal_numpys_over_each_runs_csv(tmp_path):
     with open(out / "summary.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert [int(r["run"]) for r in rows] == [0, 1, 2, 3]
+    assert [int(r["runs"]) for r in rows] == [4] * 4, "the sweep's run count in every row"
     assert [(r["environment.waves.hs_m"], r["seed"]) for r in rows] == [
         ("0.5", "1"), ("0.5", "2"), ("2.0", "1"), ("2.0", "2")]
     checked = 0

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
-//! vessel-sim sweep merge SUMMARY.csv ... [--out FILE]
+//! vessel-sim sweep merge SUMMARY.csv ... [--out FILE] [--partial]
 //! ```
 //! Open loop, a run is `vessel-sim batch` of the modified scenario (`io::batch::run`, in
 //! process). With `closed_loop:` a run is the node in lockstep (`vessel-sim run`) and the
@@ -12,7 +12,8 @@
 //! columns every tick (`--csv`). Run `id` is the row-major index over the axes (the seeds
 //! last, fastest); its values and random draws depend only on the sweep file and the id, so
 //! `--shard I/N` (the runs with id % N == I - 1) on N machines and `merge` of their summaries
-//! give the table of one machine, and `--run ID` reproduces a row's output bit for bit.
+//! give the table of one machine (each row carries the sweep's run count, `runs`, so a merge
+//! knows when a shard is missing), and `--run ID` reproduces a row's output bit for bit.
 
 #[cfg(feature = "ros")]
 pub mod closed_loop;
@@ -34,7 +35,7 @@ use spec::{cell, RunPlan, Sweep};
 
 pub const USAGE: &str = "\
 usage: vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
-       vessel-sim sweep merge SUMMARY.csv ... [--out FILE]";
+       vessel-sim sweep merge SUMMARY.csv ... [--out FILE] [--partial]";
 
 /// Parsed command line of `vessel-sim sweep SWEEP.yaml ...`.
 #[derive(Clone, Debug, PartialEq)]
@@ -238,9 +239,10 @@ pub fn csv_cell(s: &str) -> String {
     }
 }
 
-/// The summary's header line.
+/// The summary's header line: `run`, `runs` (the sweep's run count, in every row: a shard's
+/// table says how many rows the whole has), the parameters, `status`, the metrics, `detail`.
 pub fn summary_header(sweep: &Sweep) -> String {
-    let mut cols = vec!["run".to_string()];
+    let mut cols = vec!["run".to_string(), "runs".to_string()];
     cols.extend(sweep.parameter_columns());
     cols.push("status".into());
     cols.extend(sweep.metrics.iter().map(|m| m.name.clone()));
@@ -251,9 +253,9 @@ pub fn summary_header(sweep: &Sweep) -> String {
         .join(",")
 }
 
-/// One summary line.
-pub fn summary_row(plan: &RunPlan, o: &Outcome) -> String {
-    let mut cells = vec![plan.id.to_string()];
+/// One summary line of a sweep of `runs` runs.
+pub fn summary_row(plan: &RunPlan, runs: usize, o: &Outcome) -> String {
+    let mut cells = vec![plan.id.to_string(), runs.to_string()];
     cells.extend(plan.parameters.iter().map(|(_, v)| csv_cell(&cell(v))));
     cells.push(o.status.to_string());
     cells.extend(o.metrics.iter().map(|v| v.to_string()));
@@ -412,13 +414,14 @@ pub fn main(args: &[String]) -> Result<i32, String> {
 /// `--list`: the runs' ids and parameters, as the summary's first columns.
 fn list(sweep: &Sweep, ids: &[usize]) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
-    let mut header = vec!["run".to_string()];
+    let mut header = vec!["run".to_string(), "runs".to_string()];
     header.extend(sweep.parameter_columns());
     let header: Vec<String> = header.iter().map(|c| csv_cell(c)).collect();
     writeln!(out, "{}", header.join(","))?;
     for &id in ids {
         let p = sweep.plan(id);
-        let cells: Vec<String> = std::iter::once(id.to_string())
+        let cells: Vec<String> = [id.to_string(), sweep.run_count().to_string()]
+            .into_iter()
             .chain(p.parameters.iter().map(|(_, v)| csv_cell(&cell(v))))
             .collect();
         writeln!(out, "{}", cells.join(","))?;
@@ -466,7 +469,7 @@ fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> 
     let mut text = summary_header(sweep);
     text.push('\n');
     for (plan, o) in &results {
-        text.push_str(&summary_row(plan, o));
+        text.push_str(&summary_row(plan, sweep.run_count(), o));
         text.push('\n');
     }
     std::fs::write(&summary, text)
@@ -482,10 +485,65 @@ fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> 
     Ok(0)
 }
 
+/// Summary tables merged: every row once, sorted by run id, under the one header.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Merged {
+    pub table: String,
+    /// The sweep's run count, as its rows record it (`runs`); None when no table has a row.
+    pub runs: Option<usize>,
+    /// The ids below `runs` that are in none of the tables.
+    pub missing: Vec<usize>,
+}
+
+impl Merged {
+    /// The table if it holds every run of the sweep, else what is missing.
+    pub fn complete(self) -> Result<String, String> {
+        match self.incomplete() {
+            Some(e) => Err(e),
+            None => Ok(self.table),
+        }
+    }
+
+    /// Why the table is not the whole sweep: `N of the sweep's M runs are in none of the
+    /// tables: ids` (and the shard they make up, when they are the ids of one shard).
+    pub fn incomplete(&self) -> Option<String> {
+        let Some(runs) = self.runs else {
+            return Some("the tables have no rows: how many runs the sweep has is unknown".into());
+        };
+        let m = &self.missing;
+        if m.is_empty() {
+            return None;
+        }
+        let mut ids: Vec<String> = m.iter().take(12).map(|id| id.to_string()).collect();
+        if m.len() > 12 {
+            ids.push(format!("... ({} more)", m.len() - 12));
+        }
+        let mut text = format!(
+            "{} of the sweep's {runs} runs are in none of the tables: {}",
+            m.len(),
+            ids.join(", ")
+        );
+        // Every n-th id from i < n to the end: the table of `--shard i+1/n`.
+        if m.len() >= 2 {
+            let n = m[1] - m[0];
+            if n >= 2
+                && m[0] < n
+                && m.windows(2).all(|w| w[1] - w[0] == n)
+                && m[m.len() - 1] + n >= runs
+            {
+                text.push_str(&format!(" (the runs of --shard {}/{n})", m[0] + 1));
+            }
+        }
+        Some(text)
+    }
+}
+
 /// Merge summary tables (the shards of one sweep): one header (all must be equal), the
-/// rows sorted by run id; a run in two tables must have the same row in both.
-pub fn merge(tables: &[(String, String)]) -> Result<String, String> {
+/// rows sorted by run id; a run in two tables must have the same row in both, and every row
+/// the same run count (`runs`), which tells the runs missing from all of them.
+pub fn merge(tables: &[(String, String)]) -> Result<Merged, String> {
     let mut header: Option<(&str, &str)> = None;
+    let mut runs: Option<(usize, &str)> = None;
     let mut rows: std::collections::BTreeMap<usize, (&str, &str)> = Default::default();
     for (name, text) in tables {
         let mut lines = text.lines();
@@ -493,7 +551,15 @@ pub fn merge(tables: &[(String, String)]) -> Result<String, String> {
             .next()
             .ok_or_else(|| format!("{name}: empty, expected a summary table"))?;
         match header {
-            None => header = Some((name, h)),
+            None => {
+                if !h.starts_with("run,runs,") {
+                    return Err(format!(
+                        "{name}: expected a summary table, its header beginning with run,runs, \
+                         (the run id and the sweep's run count), got `{h}`"
+                    ));
+                }
+                header = Some((name, h))
+            }
             Some((first, h0)) if h0 != h => {
                 return Err(format!(
                     "{name}: its header differs from {first}'s: not the same sweep\n  {h0}\n  {h}"
@@ -502,13 +568,30 @@ pub fn merge(tables: &[(String, String)]) -> Result<String, String> {
             _ => {}
         }
         for (i, line) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
-            let id: usize = line
-                .split(',')
-                .next()
-                .and_then(|s| s.parse().ok())
-                .ok_or_else(|| {
-                    format!("{name}:{}: expected a run id first, got `{line}`", i + 2)
-                })?;
+            let mut cells = line.split(',').map(|c| c.parse::<usize>().ok());
+            let (Some(Some(id)), Some(Some(total))) = (cells.next(), cells.next()) else {
+                return Err(format!(
+                    "{name}:{}: expected a run id and the run count first, got `{line}`",
+                    i + 2
+                ));
+            };
+            match runs {
+                None => runs = Some((total, name)),
+                Some((n, first)) if n != total => {
+                    return Err(format!(
+                        "{name}:{}: a sweep of {total} runs, {first} is of {n}: not the same sweep",
+                        i + 2
+                    ))
+                }
+                _ => {}
+            }
+            if id >= total {
+                return Err(format!(
+                    "{name}:{}: run {id} of a sweep of {total} runs (0..={})",
+                    i + 2,
+                    total.saturating_sub(1)
+                ));
+            }
             if let Some((other, prev)) = rows.insert(id, (name, line)) {
                 if prev != line {
                     return Err(format!(
@@ -519,21 +602,31 @@ pub fn merge(tables: &[(String, String)]) -> Result<String, String> {
         }
     }
     let (_, h) = header.ok_or("no summary tables given")?;
-    let mut out = String::from(h);
-    out.push('\n');
+    let mut table = String::from(h);
+    table.push('\n');
     for (_, line) in rows.values() {
-        out.push_str(line);
-        out.push('\n');
+        table.push_str(line);
+        table.push('\n');
     }
-    Ok(out)
+    let runs = runs.map(|(n, _)| n);
+    let missing = (0..runs.unwrap_or(0))
+        .filter(|id| !rows.contains_key(id))
+        .collect();
+    Ok(Merged {
+        table,
+        runs,
+        missing,
+    })
 }
 
 fn merge_main(args: &[String]) -> Result<(), String> {
     let mut files = Vec::new();
     let mut out = None;
+    let mut partial = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
+            "--partial" => partial = true,
             "--out" | "-o" => {
                 out = Some(
                     it.next()
@@ -558,18 +651,14 @@ fn merge_main(args: &[String]) -> Result<(), String> {
         })
         .collect::<Result<Vec<_>, _>>()?;
     let merged = merge(&tables)?;
-    // Gaps in the ids: a shard missing (the count of the sweep is not in the tables).
-    let ids: Vec<usize> = merged
-        .lines()
-        .skip(1)
-        .filter_map(|l| l.split(',').next()?.parse().ok())
-        .collect();
-    if let Some(&last) = ids.last() {
-        let missing = last + 1 - ids.len();
-        if missing > 0 {
-            eprintln!("sweep merge: {missing} run id(s) below {last} are in none of the tables");
+    // A missing run (a shard not there, or not done) is refused unless asked for.
+    if let Some(e) = merged.incomplete() {
+        if !partial {
+            return Err(format!("merge: {e}; `--partial` merges what there is"));
         }
+        eprintln!("sweep merge: the table is incomplete: {e}");
     }
+    let merged = merged.table;
     match out {
         Some(path) => {
             std::fs::write(&path, merged).map_err(|e| format!("cannot write {path}: {e}"))

@@ -520,7 +520,9 @@ impl Sweep {
             .chain(draws.iter().map(|d| d.key.clone()))
             .collect();
         for m in &metrics {
-            if columns.contains(&m.name) || ["run", "status", "detail"].contains(&m.name.as_str()) {
+            if columns.contains(&m.name)
+                || ["run", "runs", "status", "detail"].contains(&m.name.as_str())
+            {
                 return Err(err(
                     &["metrics", &m.name],
                     "this name is a summary column already".into(),

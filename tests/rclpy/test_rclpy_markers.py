@@ -52,7 +52,11 @@ def test_markers_frames_sizes_and_content(sim, ros):
     env_wrench = peer.collector(WrenchStamped, f"{NS}/wrench/environment", 1000)
     odom = peer.collector(Odometry, f"{NS}/odom", 1000)
     peer.spin_until(lambda: all(len(got[t]) >= 8 for t in topics), timeout=20.0, what="8 frames of each marker topic")
-    peer.spin_for(0.3)  # the state topics of the last frames' ticks
+    # The state topics of the last frame's tick (the markers of a tick go out with them).
+    last = stamp_ns(got["sea"][-1].markers[0].header.stamp)
+    peer.spin_until(lambda: all(last in {stamp_ns(m.header.stamp) for m in x}
+                                for x in (elevation, wind, current, env_wrench, odom)),
+                    timeout=5.0, what="the state topics of the last marker frame's tick")
 
     v = yaml.safe_load((REPO / "config" / "vessels" / "otter_consistent.yaml").read_text())
     pontoons = v["waves"]["pontoons"]

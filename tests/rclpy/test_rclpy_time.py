@@ -4,6 +4,7 @@ pause stops them."""
 
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import SetBool
 
@@ -43,7 +44,18 @@ def test_a_use_sim_time_node_follows_clock(sim, ros):
     # Paused, the node's clock stands still and its timers do not fire.
     pause = n.create_client(SetBool, "/otter/vessel_sim/pause")
     assert peer.call(pause, SetBool.Request(data=True)).success
-    peer.spin_for(0.3)
+    # The last tick before the pause, as the node reports it while paused (1 Hz /diagnostics,
+    # stamped with that tick): once the rclpy clock reads it, every earlier /clock has arrived
+    # (one reliable writer, in order).
+    diags = peer.collector(DiagnosticArray, "/diagnostics", 10)
+
+    def paused_stamp():
+        return next((stamp_ns(d.header.stamp) for d in diags
+                     if {kv.key: kv.value for kv in d.status[0].values}["mode"] == "paused"), None)
+
+    peer.spin_until(lambda: paused_stamp() is not None and n.get_clock().now().nanoseconds >= paused_stamp(),
+                    timeout=5.0, what="the paused report and its /clock")
+    assert n.get_clock().now().nanoseconds == paused_stamp(), "no tick past the one the pause stopped at"
     frozen, count = n.get_clock().now().nanoseconds, len(fired)
     peer.spin_for(1.5)
     assert n.get_clock().now().nanoseconds == frozen and len(fired) == count

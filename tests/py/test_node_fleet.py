@@ -310,3 +310,32 @@ def test_one_craft_is_placed_or_reset_while_the_others_go_on(sim):
                         and abs(o.twist.twist.linear.x) < 0.05, timeout=5)[0]
     b = Peer.latest(odom["bravo"])
     assert abs(b.pose.pose.position.x - 12.0) < 0.05
+
+
+def test_a_timeline_event_names_its_craft_and_a_parameter_changes_the_one_sea(sim):
+    # At 0.5 s a 100 N surge wrench on bravo alone; alpha has no command at all. Then
+    # `~/set_parameters` changes the shared current: every craft's environment/current
+    # shows it.
+    text = fleet_yaml([("alpha", ""), ("bravo", "initial: {eta: {north_m: 30.0}}")],
+                      environment="current: {speed_mps: 0.2, direction_to_deg: 90.0}")
+    text += "timeline:\n  - {at_s: 0.5, vessel: bravo, wrench: {tau: {x_n: 100.0}, duration_s: 30.0}}\n"
+    node = sim(text)
+    p = node.peer
+    odom = {n: p.reader(f"/{n}/odom", rt.Odometry, qos=COLLECT_QOS) for n in ("alpha", "bravo")}
+    current = {n: p.reader(f"/{n}/environment/current", rt.Vector3Stamped, qos=COLLECT_QOS) for n in ("alpha", "bravo")}
+    for r in (*odom.values(), *current.values()):
+        Peer.wait_matched(r)
+    Peer.take_until(odom["bravo"], lambda o: stamp_ns(o.header.stamp) > 3_000_000_000, timeout=10.0)
+    a, b = Peer.latest(odom["alpha"]), Peer.latest(odom["bravo"])
+    # Both drift east with the current; only bravo is pushed ahead (north, ENU +y) through the water.
+    assert b.twist.twist.linear.x > 0.3, b.twist.twist.linear
+    assert abs(a.twist.twist.linear.x) < 0.1 * b.twist.twist.linear.x, a.twist.twist.linear
+    before = {n: Peer.latest(r).vector for n, r in current.items()}
+    assert all(abs(v.x - 0.2) < 1e-9 and abs(v.y) < 1e-9 for v in before.values()), before
+    srv = p.service_client("/vessel_sim/set_parameters", rt.SetParametersRequest, rt.SetParametersResponse)
+    r = p.call(srv, rt.SetParametersRequest(parameters=[rt.Parameter(
+        name="environment.current.speed_mps", value=rt.ParameterValue(type=rt.PARAMETER_DOUBLE, double_value=0.7))]))
+    assert [x.successful for x in r.results] == [True], r.results
+    for n, reader in current.items():
+        got = Peer.take_until(reader, lambda m: abs(m.vector.x - 0.7) < 1e-9, timeout=5.0)[0]
+        assert abs(got.vector.y) < 1e-9, (n, got.vector)

@@ -29,6 +29,14 @@
 //! world.place_vessel(i, eta, nu);  // one craft to a given pose (clock kept)
 //! world.replace_environment(env);  // a changed sea (parameters, timeline): hulls re-prepared
 //! ```
+//! From a scenario: `config::fleet::FleetScenario::build_world()` (any scenario file: a
+//! single-vessel one is a fleet of one, `FleetScenario::from_single`), the vessels' sensor
+//! suites from `member.scenario.build_sensor_suite()` (sampled by the caller after each
+//! step), the timeline by `io::fleet_timeline::FleetTimeline::apply` before each step into
+//! per-vessel held commands, then `set_commands`; a changed environment configuration is
+//! rebuilt by `FleetScenario::rebuild_sea` and handed to `replace_environment`
+//! (`io::fleet_batch` is a complete loop).
+//!
 //! `step` never allocates (a fault's message aside). A craft whose step fails
 //! (`SimError`) is held at rest at its last finite pose for that step (as the single-craft
 //! node does) and the others go on; `step` then returns how many failed. The simulators

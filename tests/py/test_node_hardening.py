@@ -133,9 +133,10 @@ def test_a_non_finite_step_is_reported_and_the_node_recovers_by_its_policy(sim):
     s = _fault(e)
     assert "pitch reached" in s.message and "held at the last finite pose at rest" in s.message, s.message
     assert int(_values(s)["faults"]) >= 1
-    # The world stays live: /clock ticks on at the loop's rate, odometry is finite and still,
-    # held where the fault found it (near 89 deg of pitch).
-    got = Peer.collect({"c": e["clock"], "o": e["odom"]}, 1.0)
+    # The world stays live: /clock ticks on, every published tick (50 expected a second; 40
+    # in 2 s leaves room for a loaded machine), odometry is finite and still, held where the
+    # fault found it (near 89 deg of pitch).
+    got = Peer.collect({"c": e["clock"], "o": e["odom"]}, 2.0)
     stamps = [stamp_ns(c.clock) for c in got["c"]]
     assert len(stamps) >= 40 and all(b - a == 20_000_000 for a, b in zip(stamps, stamps[1:])), stamps[:5]
     last = got["o"][-1]

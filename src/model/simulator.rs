@@ -514,6 +514,10 @@ impl Simulator {
         // Only a surface G matrix reads eta's angles; in quaternion mode they cost an
         // asin and two atan2 per stage, so they are computed only when needed.
         let needs_angles = matches!(vessel.restoring, Restoring::Surface { .. });
+        // Thrusters whose load does not read the flow give the same load at RK4's two
+        // mid-step stages (the same shaft speed and azimuth): evaluated once.
+        let thrust_mid = (!thrusters.iter().any(Thruster::reads_flow))
+            .then(|| thruster_load(thrusters, steps, Stage::Mid, h, &s.nu, &nu_r0));
         let x_start: *const X = &x;
         let rhs = |stage: Stage, x: &X| -> X {
             // The first stage (RK4's and Euler's) is the start state itself: its rotation,
@@ -539,9 +543,11 @@ impl Simulator {
             let tau = if at_start {
                 tau_held + thrust0 + fins0
             } else {
-                tau_held
-                    + thruster_load(thrusters, steps, stage, h, &nu, &nu_r)
-                    + fin_load(fins, fin_steps, stage, &nu_r)
+                let thrust = match thrust_mid {
+                    Some(t) if stage == Stage::Mid => t,
+                    _ => thruster_load(thrusters, steps, stage, h, &nu, &nu_r),
+                };
+                tau_held + thrust + fin_load(fins, fin_steps, stage, &nu_r)
             };
             let nu_dot = vessel.acceleration(&eta, &rot, &nu, &nu_c, &nu_c_dot, &tau);
             let p_dot = rot * nu.fixed_rows::<3>(0);

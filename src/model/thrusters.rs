@@ -160,6 +160,13 @@ impl Thruster {
         }
     }
 
+    /// True if the load depends on the flow (a propeller's advance speed), false if it
+    /// is set by the shaft speed and azimuth angle alone.
+    #[inline]
+    pub fn reads_flow(&self) -> bool {
+        matches!(self.curve, ThrustCurve::Propeller(_))
+    }
+
     /// Thrust at shaft speed `speed` with no inflow (bollard), N (zero when failed).
     #[inline]
     pub fn thrust_n(&self, speed: f64) -> f64 {

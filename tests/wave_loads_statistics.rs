@@ -5,13 +5,14 @@
 // DOF-indexed tables side by side read clearer with indices.
 #![allow(clippy::needless_range_loop)]
 
-mod dynamics_support;
+#[path = "dynamics_support/csv.rs"]
+mod csv_table;
 mod rao_support;
 
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use dynamics_support::read_csv;
+use csv_table::read_csv;
 use rao_support::{repo_config, shared_dir};
 use vessel_sim::config::rao_files::read_mss_json;
 use vessel_sim::model::environment::rao::{Complex, RaoTable, VesselRaos};

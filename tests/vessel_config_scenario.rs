@@ -3,7 +3,10 @@
 
 use std::path::Path;
 
+use vessel_sim::config::fleet::AnyScenario;
 use vessel_sim::config::scenario::{Mode, Scenario};
+use vessel_sim::io::fleet_batch::{self, FleetPaths};
+use vessel_sim::io::output::Format;
 
 fn parse(text: &str) -> Result<Scenario, vessel_sim::config::ConfigError> {
     Scenario::from_yaml_str(text, "s.yaml", Path::new(env!("CARGO_MANIFEST_DIR")))
@@ -131,10 +134,23 @@ fn embedded_default_scenario_and_catalogue() {
     for entry in std::fs::read_dir(dir).unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "yaml") {
-            let s = Scenario::from_file(&p).unwrap_or_else(|e| panic!("{e}"));
-            // Each runs a few seconds without fault.
-            let mut buf = Vec::new();
-            vessel_sim::io::batch::run(&s, 5.0, 10, &mut buf).unwrap();
+            // Each runs a few seconds without fault, in its own form.
+            match AnyScenario::from_file(&p).unwrap_or_else(|e| panic!("{e}")) {
+                AnyScenario::Single(s) => {
+                    let mut buf = Vec::new();
+                    vessel_sim::io::batch::run(&s, 5.0, 10, &mut buf).unwrap();
+                }
+                AnyScenario::Fleet(f) => {
+                    let dir =
+                        std::env::temp_dir().join(format!("catalogue-{}", std::process::id()));
+                    std::fs::create_dir_all(&dir).unwrap();
+                    let out = dir.join("run.csv");
+                    let paths = FleetPaths::new(out.to_str().unwrap(), Format::Csv, &f);
+                    let steps = fleet_batch::run(&f, 5.0, 10, Format::Csv, &paths).unwrap();
+                    assert!(steps > 0, "{}", p.display());
+                    std::fs::remove_dir_all(&dir).ok();
+                }
+            }
             n += 1;
         }
     }

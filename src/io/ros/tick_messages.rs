@@ -6,7 +6,7 @@
 //! `wrench/wind`, `/clock`); `topics::Names::resolve` gives the absolute name after
 //! remaps.
 //!
-//! ```ignore
+//! ```text
 //! let builder = TickMessages::new(frames, plan.frames.clone(), thrusters, fins, true, mounts);
 //! for m in builder.state(stamp, sim.state(), sim.last_output(), sampled_at).iter() {
 //!     write(names.resolve(m.topic), m.type_name, &m.message); // m.message: impl Serialize

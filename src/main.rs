@@ -1,7 +1,6 @@
 //! vessel-sim command line: `run` the ROS 2 node (default), `batch` a scenario to CSV,
 //! `check` a scenario file.
 //!
-//! OWNER: ROS node (issue 4) for `run` and `check`; dynamics core for `batch`.
 
 use std::path::PathBuf;
 

@@ -1,4 +1,4 @@
-//! OWNER: environment (issue 3): wind, wave and current configuration.
+//! Wind, wave and current configuration.
 //!
 //! Contract (keep the names; add fields and functions freely):
 //! - `EnvironmentConfig`: the scenario's `environment:` section (wind, waves, current).

@@ -1,4 +1,4 @@
-//! OWNER: environment/RAO (issue 3): WAMIT .2/.3/.8/.9 and MSS JSON readers.
+//! WAMIT .2/.3/.8/.9 and MSS JSON readers.
 //!
 //! Contract: `VesselWaveConfig` is a vessel file's `waves:` section (where its force RAO
 //! and drift data are, and in which format); `load_vessel_raos` reads them into SI

@@ -1,4 +1,4 @@
-//! OWNER: ROS node (issue 4): the scenario's `ros:` section (node name, namespace,
+//! The scenario's `ros:` section (node name, namespace,
 //! frames, domain, discovery range, publish rate) and ROS command-line arguments.
 
 use serde::Deserialize;

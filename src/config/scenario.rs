@@ -1,4 +1,4 @@
-//! OWNER: dynamics core (issue 2): the scenario file (simulation, vessel, initial state,
+//! The scenario file (simulation, vessel, initial state,
 //! environment, ros, timeline).
 //!
 //! ```yaml

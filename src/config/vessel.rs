@@ -1,8 +1,8 @@
-//! OWNER: dynamics core (issue 2): vessel files.
+//! Vessel files.
 //!
 //! A vessel file (YAML) describes one craft: rigid body, added mass, damping, restoring,
-//! thrusters, and optionally its wind and wave data (sections owned by the environment
-//! engineers). SI units, degrees only in `*_deg` keys. Example: config/vessels/otter.yaml.
+//! thrusters, and optionally its wind and wave data (the environment's sections). SI units,
+//! degrees only in `*_deg` keys. Example: config/vessels/otter.yaml.
 //!
 //! ```yaml
 //! name: otter

@@ -1,4 +1,4 @@
-//! OWNER: dynamics core (issue 2): headless batch runs to CSV, `.npy` and MCAP.
+//! Headless batch runs to CSV, `.npy` and MCAP.
 //!
 //! ```text
 //! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out FILE] [--format csv|npy|mcap] [--every N]

@@ -1,4 +1,4 @@
-//! OWNER: dynamics core (issue 2): the scenario timeline (timed events), shared by batch
+//! The scenario timeline (timed events), shared by batch
 //! and node.
 //!
 //! At each tick, before stepping, `Timeline::apply(time_s, ...)` applies every event with

@@ -1,6 +1,5 @@
 //! Fixed-step explicit integrators over a fixed-size state (no allocation).
 //!
-//! OWNER: dynamics core (issue 2).
 
 use nalgebra::SVector;
 

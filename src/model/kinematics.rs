@@ -1,7 +1,6 @@
 //! Kinematics, eq. (1) of physics.md: eta_dot = J(eta) nu, rotations, skew matrices,
 //! unit quaternions for craft that pitch far, and the NED/FRD <-> ENU/FLU flips.
 //!
-//! OWNER: dynamics core (issue 2).
 
 use super::{Matrix3, Matrix6, Vector3, Vector6};
 

@@ -1,6 +1,6 @@
 //! State plus one fixed step: environment sample -> loads -> right-hand side -> integrator.
 //!
-//! OWNER: dynamics core (issue 2). The public API below is the contract the ROS node
+//! The public API below is the contract the ROS node
 //! and the batch runner code against.
 //!
 //! One step of `step_s` seconds:

@@ -2,7 +2,6 @@
 //! thrust curve f(n), first-order shaft dynamics and saturation.
 //! tau = sum_i [d_i; r_i x d_i] f_i.
 //!
-//! OWNER: dynamics core (issue 2).
 
 use super::vessel::damping::interp_clamped;
 use super::{Vector3, Vector6};

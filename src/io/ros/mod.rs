@@ -1,4 +1,3 @@
-//! OWNER: ROS node (issue 4).
 //! The ROS 2 node over ros2-client/RustDDS: messages, frames, names and QoS, the command
 //! inbox, services and parameters, and the fixed-rate loop with its modes.
 

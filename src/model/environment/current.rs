@@ -2,7 +2,7 @@
 //! Gauss-Markov processes (42)-(45) advanced by the elapsed time, and the zero-speed
 //! current load (39)-(41) for DP-type models.
 //!
-//! OWNER: environment (issue 3). beta_c is the direction the current flows TOWARD
+//! `beta_c` is the direction the current flows TOWARD
 //! (clockwise from North), alpha_c the flow's vertical angle (3-D only, + down).
 
 use super::gauss_markov::GaussMarkov;

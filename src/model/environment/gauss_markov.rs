@@ -1,6 +1,6 @@
 //! First-order Gauss-Markov process x' + mu x = w (42)-(45), discretised exactly.
 //!
-//! OWNER: environment (issue 3). Over any interval h the exact transition is
+//! Over any interval h the exact transition is
 //! x(t+h) = e^{-mu h} x(t) + sigma sqrt((1 - e^{-2 mu h}) / (2 mu)) xi, xi ~ N(0, 1)
 //! (sigma sqrt(h) for mu = 0, a random walk), so the statistics do not depend on the step:
 //! stationary variance sigma^2 / (2 mu), correlation time 1/mu.

@@ -1,7 +1,7 @@
 //! Wind gusts: a gust spectrum (Harris or NORSOK) realised as a seeded sum of harmonics
 //! u_g(t) = sum_i sqrt(2 S(f_i) df_i) cos(2 pi f_i t + phi_i), along the mean wind.
 //!
-//! OWNER: environment (issue 3). Spectra are one-sided in f (Hz), m^2/s^2/Hz, for the
+//! Spectra are one-sided in f (Hz), m^2/s^2/Hz, for the
 //! 10-minute / 1-hour mean wind speed U10 at 10 m (DNV-RP-C205 Sec. 2.3).
 
 use std::f64::consts::PI;

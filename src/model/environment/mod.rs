@@ -1,6 +1,6 @@
 //! Environmental loads: wind, waves (spectra, RAO tables), ocean current.
 //!
-//! OWNER: environment (issue 3). Contract with the simulator: once per step the
+//! Contract with the simulator: once per step the
 //! simulator calls `Environment::sample(time_s, eta, nu)` and holds the sample over
 //! the step (RK4 stages see the same loads and the same NED current).
 //!

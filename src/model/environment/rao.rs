@@ -1,4 +1,4 @@
-//! OWNER: environment/RAO (issue 3). Force RAO and drift tables, SI, Fossen axes.
+//! Force RAO and drift tables, SI, Fossen axes.
 //!
 //! Conventions of every table here (whatever file it came from):
 //! - BODY axes at CO, Fossen: x forward, y starboard, z down; DOF order surge, sway,

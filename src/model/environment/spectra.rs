@@ -1,6 +1,6 @@
 //! Wave spectra S(omega), one-sided, in m^2 s (Fossen 2021, Sec. 10.2; eq. (21)).
 //!
-//! OWNER: environment (issue 3). Pure functions of omega (rad/s); parameters are
+//! Pure functions of omega (rad/s); parameters are
 //! checked by the constructors, so a built `WaveSpectrum` is always physical.
 
 use std::f64::consts::PI;

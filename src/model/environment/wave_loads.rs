@@ -1,4 +1,4 @@
-//! OWNER: environment/RAO (issue 3). First-order (23) and second-order drift loads
+//! First-order (23) and second-order drift loads
 //! from wave components and a vessel's RAO tables.
 //!
 //! Contract with `Environment` (env owner calls this once per step):

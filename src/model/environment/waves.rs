@@ -1,4 +1,4 @@
-//! OWNER: environment (issue 3). Spectra -> wave components; elevation at a point.
+//! Spectra -> wave components; elevation at a point.
 //!
 //! The sea is a field in space and time: component k has the phase
 //! theta_k = omega_k t - k_k (N cos chi_k + E sin chi_k) + eps_k, chi_k its direction of

@@ -2,7 +2,7 @@
 //! and the loads (12) tau_wind = 1/2 rho_a V_rw^2 [C_X A_Fw, C_Y A_Lw, C_Z A_Fw,
 //! C_K A_Lw H_Lw, C_M A_Fw H_Fw, C_N A_Lw L_oa].
 //!
-//! OWNER: environment (issue 3). The wind is horizontal; it is taken into BODY by the
+//! The wind is horizontal; it is taken into BODY by the
 //! heading only (the coefficients are measured on an upright hull).
 
 use std::f64::consts::PI;

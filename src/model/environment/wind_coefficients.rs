@@ -1,7 +1,7 @@
 //! Wind (and current) load coefficients as functions of the relative angle gamma (rad):
 //! gamma = 0 the flow comes on the bow, +pi/2 from port (Fossen's gamma_rw = -atan2(v_rw, u_rw)).
 //!
-//! OWNER: environment (issue 3). Each model returns the load per unit dynamic pressure
+//! Each model returns the load per unit dynamic pressure
 //! (tau / (1/2 rho V^2), m^2 and m^3), in BODY at CO, so each keeps its own normalisation.
 
 use std::f64::consts::PI;

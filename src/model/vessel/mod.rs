@@ -2,7 +2,6 @@
 //! M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau.
 //! Only the hydrodynamic terms see the current; the rigid body does not.
 //!
-//! OWNER: dynamics core (issue 2).
 
 pub mod clarke83;
 pub mod damping;

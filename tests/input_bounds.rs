@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use vessel_sim::config::environment::EnvironmentConfig;
+use vessel_sim::config::fleet::AnyScenario;
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::config::vessel::{VesselConfig, CATALOGUE};
 use vessel_sim::config::ConfigError;
@@ -288,7 +289,7 @@ fn every_shipped_scenario_and_vessel_loads() {
         for entry in std::fs::read_dir(repo().join(dir)).unwrap() {
             let path = entry.unwrap().path();
             if path.extension().is_some_and(|e| e == "yaml") {
-                Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+                AnyScenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
                 n += 1;
             }
         }

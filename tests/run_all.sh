@@ -73,16 +73,17 @@ if ! wait "$install_pid"; then
 fi
 rm -f "$install_log"
 
+# Every phase from here on runs; the script fails at the end if any failed.
+rc=0
 phase "Rust tests"
-cargo test --release --locked
+cargo test --release --locked --no-fail-fast || rc=1
 
 if [ "$(id -u)" -ne 0 ]; then
   echo "run_all.sh: the DDS tests need root for 'unshare -n' (a private network namespace)" >&2
   exit 1
 fi
 # Everything DDS runs in a namespace that has only loopback (tests/netns.sh): nothing reaches
-# a real network. Every phase runs; the script fails at the end if any failed.
-rc=0
+# a real network.
 phase "tests/py"
 bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider --durations=15 tests/py "$@" || rc=1
 # The rclpy tests of every distribution, side by side.

@@ -7,7 +7,9 @@ use ros2_client::ParameterValue;
 
 use super::commands::CommandLimits;
 use super::host::{FinInfo, HeldCommands, ThrusterInfo, WaveSurface, WorldHost};
-use super::sim_host::{blend, command_limits, fin_infos, from_ros, thruster_infos, to_ros};
+use super::sim_host::{
+    blend, command_limits, environment_changes, fin_infos, thruster_infos, to_ros,
+};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::fleet::FleetScenario;
 use crate::config::ConfigError;
@@ -225,21 +227,7 @@ impl WorldHost for FleetHost {
     }
 
     fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String> {
-        let mut changes = Vec::with_capacity(list.len());
-        for (name, value) in list {
-            if !name.starts_with("environment.") {
-                return Err(format!(
-                    "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
-                ));
-            }
-            let v = match value {
-                ParameterValue::NotSet => None,
-                v => Some(from_ros(v).ok_or_else(|| {
-                    format!("{name}: expected a bool, integer, double or string")
-                })?),
-            };
-            changes.push((name.as_str(), v));
-        }
+        let changes = environment_changes(list)?;
         let mut cfg = self.environment.clone();
         cfg.set_parameters(&changes)?;
         let sea = self

@@ -219,22 +219,7 @@ impl SimHost for ScenarioHost {
     }
 
     fn set_parameters(&mut self, list: &[(String, ParameterValue)]) -> Result<(), String> {
-        let mut changes = Vec::with_capacity(list.len());
-        for (name, value) in list {
-            if !name.starts_with("environment.") {
-                return Err(format!(
-                    "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
-                ));
-            }
-            // NOT_SET removes an optional key (e.g. gamma, switching jonswap to ittc).
-            let v = match value {
-                ParameterValue::NotSet => None,
-                v => Some(from_ros(v).ok_or_else(|| {
-                    format!("{name}: expected a bool, integer, double or string")
-                })?),
-            };
-            changes.push((name.as_str(), v));
-        }
+        let changes = environment_changes(list)?;
         // Validated as a whole, exactly as the file's `environment:` section is.
         let mut cfg = self.environment.clone();
         cfg.set_parameters(&changes)?;
@@ -355,4 +340,28 @@ pub(super) fn from_ros(v: &ParameterValue) -> Option<EnvParam> {
         ParameterValue::String(s) => EnvParam::String(s.clone()),
         _ => return None,
     })
+}
+
+/// The `environment.*` changes of a parameter request, as the config's values; NOT_SET
+/// removes an optional key (e.g. gamma, switching jonswap to ittc).
+pub(crate) fn environment_changes(
+    list: &[(String, ParameterValue)],
+) -> Result<Vec<(&str, Option<EnvParam>)>, String> {
+    let mut changes = Vec::with_capacity(list.len());
+    for (name, value) in list {
+        if !name.starts_with("environment.") {
+            return Err(format!(
+                "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
+            ));
+        }
+        let v = match value {
+            ParameterValue::NotSet => None,
+            v => Some(
+                from_ros(v)
+                    .ok_or_else(|| format!("{name}: expected a bool, integer, double or string"))?,
+            ),
+        };
+        changes.push((name.as_str(), v));
+    }
+    Ok(changes)
 }

@@ -2,7 +2,8 @@
 //! the controller command (`sh -c`), both on one ROS_DOMAIN_ID, each in a process group of
 //! its own (killed as a group: a shell's children go too) that also dies with the sweep
 //! (PR_SET_PDEATHSIG). The run ends when the node reaches the scenario's duration; a
-//! controller that exits first, or a run that outlives `timeout_s`, ends it as failed.
+//! controller that exits first, or a run that outlives `timeout_s`, ends it as failed; a
+//! signal to the sweep (`interrupt`) stops both and the run is not done.
 
 use std::fs::File;
 use std::os::unix::process::CommandExt;
@@ -11,7 +12,7 @@ use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use super::spec::{ClosedLoop, RunPlan, Sweep};
-use super::{metrics_of_file, run_file, Outcome};
+use super::{interrupt, metrics_of_file, run_file, Outcome};
 
 /// How long a process gets after SIGINT before its group is killed.
 const GRACE: Duration = Duration::from_secs(3);
@@ -158,8 +159,12 @@ pub fn run(sweep: &Sweep, cl: &ClosedLoop, plan: &RunPlan, dir: &Path, domain: u
         Sim(ExitStatus),
         Controller(ExitStatus),
         Timeout,
+        Interrupted(i32),
     }
     let end = loop {
+        if let Some(signal) = interrupt::requested() {
+            break End::Interrupted(signal);
+        }
         if let Ok(Some(s)) = sim.try_wait() {
             break End::Sim(s);
         }
@@ -174,6 +179,13 @@ pub fn run(sweep: &Sweep, cl: &ClosedLoop, plan: &RunPlan, dir: &Path, domain: u
     let controller_status = stop(&mut controller);
     let sim_status = stop(&mut sim);
     match end {
+        End::Interrupted(signal) => {
+            return Outcome::failed(
+                "interrupted",
+                format!("stopped by {}", interrupt::name(signal)),
+                n,
+            )
+        }
         End::Timeout => {
             return Outcome::failed(
                 "timeout",

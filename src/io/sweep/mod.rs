@@ -3,7 +3,8 @@
 //! output per run, and a summary table of metrics (one row per run).
 //!
 //! ```text
-//! vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
+//! vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--resume DIR] [--run ID[,ID...]]
+//!                             [--allow-failures] [--list] [--quiet]
 //! vessel-sim sweep merge SUMMARY.csv ... [--out FILE] [--partial]
 //! ```
 //! Open loop, a run is `vessel-sim batch` of the modified scenario (`io::batch::run`, in
@@ -14,14 +15,27 @@
 //! `--shard I/N` (the runs with id % N == I - 1) on N machines and `merge` of their summaries
 //! give the table of one machine (each row carries the sweep's run count, `runs`, so a merge
 //! knows when a shard is missing), and `--run ID` reproduces a row's output bit for bit.
+//!
+//! Each run's row is appended to the folder's progress file as the run finishes
+//! (`state`), and the summary written from it, sorted by id, once every run is done: a
+//! crash or a signal loses no finished run, and `--resume DIR` runs only the others, giving
+//! the summary of an uninterrupted sweep to the byte. SIGINT or SIGTERM starts no new run,
+//! stops the running ones (they run again on resume) and exits 130 or 143.
+//!
+//! Exit status: 0 every run ok; 1 a run failed or timed out (0 with `--allow-failures`);
+//! 2 the sweep could not run (bad arguments or sweep file, a progress file of another sweep,
+//! an unwritable folder); 130 / 143 stopped by SIGINT / SIGTERM.
 
 #[cfg(feature = "ros")]
 pub mod closed_loop;
 pub mod expr;
+pub mod interrupt;
 pub mod metrics;
 #[cfg(feature = "ros")]
 pub mod record;
+pub mod report;
 pub mod spec;
+pub mod state;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -34,8 +48,13 @@ use metrics::{TableOut, TableSink};
 use spec::{cell, RunPlan, Sweep};
 
 pub const USAGE: &str = "\
-usage: vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--run ID[,ID...]] [--list] [--quiet]
-       vessel-sim sweep merge SUMMARY.csv ... [--out FILE] [--partial]";
+usage: vessel-sim sweep SWEEP.yaml [--jobs N] [--shard I/N] [--out DIR] [--resume DIR] [--run ID[,ID...]]
+                                   [--allow-failures] [--list] [--quiet]
+       vessel-sim sweep merge SUMMARY.csv ... [--out FILE] [--partial]
+  --resume DIR      go on with the sweep begun in DIR (its progress file): only the runs not done
+  --allow-failures  exit 0 even when runs failed or timed out
+exit status: 0 every run ok, 1 some run failed or timed out, 2 the sweep could not run,
+             130 / 143 stopped by SIGINT / SIGTERM (--resume DIR goes on)";
 
 /// Parsed command line of `vessel-sim sweep SWEEP.yaml ...`.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,6 +67,10 @@ pub struct SweepArgs {
     pub runs: Option<Vec<usize>>,
     pub list: bool,
     pub quiet: bool,
+    /// `--resume DIR`: the output folder of an earlier start of the same sweep.
+    pub resume: Option<PathBuf>,
+    /// Exit 0 when runs failed or timed out.
+    pub allow_failures: bool,
 }
 
 impl SweepArgs {
@@ -62,6 +85,8 @@ impl SweepArgs {
             runs: None,
             list: false,
             quiet: false,
+            resume: None,
+            allow_failures: false,
         };
         while let Some(arg) = it.next() {
             let mut value = |name: &str| {
@@ -97,6 +122,8 @@ impl SweepArgs {
                         .map_err(|_| format!("--run: expected run ids like 7 or 3,8, got `{v}`"))?;
                     a.runs.get_or_insert_with(Vec::new).extend(ids);
                 }
+                "--resume" => a.resume = Some(PathBuf::from(value("--resume")?)),
+                "--allow-failures" => a.allow_failures = true,
                 "--list" => a.list = true,
                 "--quiet" | "-q" => a.quiet = true,
                 "-h" | "--help" => return Err(USAGE.to_string()),
@@ -110,6 +137,15 @@ impl SweepArgs {
             }
         }
         a.file = file.ok_or_else(|| format!("missing SWEEP.yaml\n{USAGE}"))?;
+        if let (Some(out), Some(resume)) = (&a.out, &a.resume) {
+            if out != resume {
+                return Err(format!(
+                    "--out {} and --resume {}: a resumed sweep writes in its own folder; give one of them",
+                    out.display(),
+                    resume.display()
+                ));
+            }
+        }
         Ok(a)
     }
 }
@@ -174,8 +210,16 @@ pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
         }
     };
     let mut sink = TableSink::new(out, sweep.every, &sweep.metrics);
-    if let Err(e) = crate::io::batch::run_table(&scenario, duration, 1, TableFormat::Npy, &mut sink)
-    {
+    if let Err(e) = crate::io::batch::run_table(
+        &scenario,
+        duration,
+        1,
+        TableFormat::Npy,
+        &mut Stoppable(&mut sink),
+    ) {
+        if interrupt::requested().is_some() {
+            return Outcome::failed("interrupted", e, n);
+        }
         return fail(e);
     }
     let metrics = match sink.finish() {
@@ -183,6 +227,9 @@ pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
         Err(e) => return fail(format!("run {}: {e}", plan.id)),
     };
     if sweep.bag {
+        if let Some(signal) = interrupt::requested() {
+            return Outcome::failed("interrupted", interrupt::name(signal).into(), n);
+        }
         if let Err(e) = write_bag(&scenario, duration, &run_file(dir, plan.id, ".mcap")) {
             return fail(e);
         }
@@ -191,6 +238,26 @@ pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
         status: "ok",
         detail: String::new(),
         metrics,
+    }
+}
+
+/// A run's table on its way to the sink, refused once the sweep is asked to stop: the run
+/// ends at its next step instead of its last.
+struct Stoppable<'a, W: Write>(&'a mut W);
+
+impl<W: Write> Write for Stoppable<'_, W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if let Some(signal) = interrupt::requested() {
+            return Err(std::io::Error::other(format!(
+                "stopped by {}",
+                interrupt::name(signal)
+            )));
+        }
+        self.0.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.0.flush()
     }
 }
 
@@ -237,6 +304,35 @@ pub fn csv_cell(s: &str) -> String {
     } else {
         s
     }
+}
+
+/// A CSV line's cells, as `csv_cell` writes them (a quoted cell unquoted).
+pub fn csv_split(line: &str) -> Vec<String> {
+    let mut cells = Vec::new();
+    let mut cell = String::new();
+    let (mut quoted, mut was_quoted) = (false, false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        if quoted {
+            if c != '"' {
+                cell.push(c);
+            } else if chars.peek() == Some(&'"') {
+                cell.push('"');
+                chars.next();
+            } else {
+                quoted = false;
+            }
+        } else if c == '"' && cell.is_empty() && !was_quoted {
+            (quoted, was_quoted) = (true, true);
+        } else if c == ',' {
+            cells.push(std::mem::take(&mut cell));
+            was_quoted = false;
+        } else {
+            cell.push(c);
+        }
+    }
+    cells.push(cell);
+    cells
 }
 
 /// The summary's header line: `run`, `runs` (the sweep's run count, in every row: a shard's
@@ -307,16 +403,27 @@ impl Progress {
     }
 }
 
-/// Run the sweep's selected runs on `jobs` threads; the summary lines sorted by run id.
+/// What `run_all` did: the runs that ended (by id), and how many were stopped part-way by
+/// a signal (not in `done`: they run again on resume).
+pub struct Ran {
+    pub done: Vec<(RunPlan, Outcome)>,
+    pub stopped: usize,
+}
+
+/// Run the sweep's selected runs on `jobs` threads, each run's summary row appended to
+/// `progress` as it ends; the runs sorted by id. A signal (`interrupt`) starts no new run.
 pub fn run_all(
     sweep: &Sweep,
     ids: &[usize],
     jobs: usize,
     dir: &Path,
     quiet: bool,
-) -> Vec<(RunPlan, Outcome)> {
+    progress_file: Option<&Mutex<state::Progress>>,
+) -> Result<Ran, String> {
     let jobs = jobs.clamp(1, ids.len().max(1));
     let next = AtomicUsize::new(0);
+    let stopped = AtomicUsize::new(0);
+    let write_error: Mutex<Option<String>> = Mutex::new(None);
     let results: Mutex<Vec<Option<(RunPlan, Outcome)>>> = Mutex::new(vec![None; ids.len()]);
     let progress = Mutex::new(Progress {
         total: ids.len(),
@@ -328,26 +435,52 @@ pub fn run_all(
     });
     std::thread::scope(|s| {
         for worker in 0..jobs {
-            let (next, results, progress) = (&next, &results, &progress);
+            let (next, results, progress, stopped, write_error) =
+                (&next, &results, &progress, &stopped, &write_error);
             s.spawn(move || loop {
+                if interrupt::requested().is_some() || write_error.lock().unwrap().is_some() {
+                    break;
+                }
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(&id) = ids.get(i) else { break };
                 let plan = sweep.plan(id);
                 let outcome = run_one(sweep, &plan, dir, worker);
+                // A run a signal ended is not done: its row would be the signal's, not the
+                // run's. (One that failed as the signal came runs again too: it fails again.)
+                if outcome.status == "interrupted"
+                    || (outcome.status != "ok" && interrupt::requested().is_some())
+                {
+                    stopped.fetch_add(1, Ordering::Relaxed);
+                    continue;
+                }
+                if let Some(p) = progress_file {
+                    let row = summary_row(&plan, sweep.run_count(), &outcome);
+                    let mut p = p.lock().unwrap();
+                    if let Err(e) = p.append(&row) {
+                        *write_error.lock().unwrap() =
+                            Some(format!("cannot write {}: {e}", p.path.display()));
+                    }
+                }
                 let ok = outcome.status == "ok";
                 results.lock().unwrap()[i] = Some((plan, outcome));
                 progress.lock().unwrap().record(ok);
             });
         }
     });
-    let mut out: Vec<(RunPlan, Outcome)> = results
+    if let Some(e) = write_error.into_inner().unwrap() {
+        return Err(e);
+    }
+    let mut done: Vec<(RunPlan, Outcome)> = results
         .into_inner()
         .unwrap()
         .into_iter()
         .flatten()
         .collect();
-    out.sort_by_key(|(p, _)| p.id);
-    out
+    done.sort_by_key(|(p, _)| p.id);
+    Ok(Ran {
+        done,
+        stopped: stopped.into_inner(),
+    })
 }
 
 fn run_one(sweep: &Sweep, plan: &RunPlan, dir: &Path, worker: usize) -> Outcome {
@@ -429,17 +562,90 @@ fn list(sweep: &Sweep, ids: &[usize]) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Run the selected runs, write the summary.
+/// The status and detail cells of a summary row.
+fn status_and_detail(sweep: &Sweep, row: &str) -> (String, String) {
+    let cells = csv_split(row);
+    let status = cells
+        .get(2 + sweep.parameter_columns().len())
+        .cloned()
+        .unwrap_or_default();
+    (status, cells.last().cloned().unwrap_or_default())
+}
+
+/// The command that goes on with this sweep.
+fn resume_command(a: &SweepArgs, dir: &Path) -> String {
+    let mut cmd = format!(
+        "vessel-sim sweep {} --resume {}",
+        a.file.display(),
+        dir.display()
+    );
+    if let Some((i, n)) = a.shard {
+        cmd.push_str(&format!(" --shard {i}/{n}"));
+    }
+    if let Some(runs) = &a.runs {
+        let ids: Vec<String> = runs.iter().map(usize::to_string).collect();
+        cmd.push_str(&format!(" --run {}", ids.join(",")));
+    }
+    cmd
+}
+
+/// Run the selected runs (those not done yet, with `--resume`), write the summary; the
+/// exit status.
 fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> {
-    let dir = a.out.clone().unwrap_or_else(|| {
-        let stem = a
-            .file
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "sweep".into());
-        PathBuf::from(format!("{stem}-runs"))
-    });
+    let started = Instant::now();
+    let dir = a
+        .resume
+        .clone()
+        .or_else(|| a.out.clone())
+        .unwrap_or_else(|| {
+            let stem = a
+                .file
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "sweep".into());
+            PathBuf::from(format!("{stem}-runs"))
+        });
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let header = summary_header(sweep);
+    let identity = state::Identity::of(sweep, a.shard, ids);
+    let progress_path = state::progress_path(&dir, a.shard);
+    let summary = state::summary_path(&dir, a.shard);
+    let _signals = interrupt::Guard::install();
+    let resuming = a.resume.is_some() && progress_path.exists();
+    let (progress, mut done) = if resuming {
+        state::Progress::resume(&progress_path, &identity, &header, ids)?
+    } else {
+        if !a.quiet {
+            if a.resume.is_some() {
+                eprintln!(
+                    "sweep: no progress file in {}: the sweep starts there",
+                    dir.display()
+                );
+            } else if progress_path.exists() {
+                eprintln!(
+                    "sweep: {} of an earlier start is replaced (--resume {} goes on with it instead)",
+                    progress_path.display(),
+                    dir.display()
+                );
+            }
+        }
+        (
+            state::Progress::create(&progress_path, &identity, &header)?,
+            state::Done::new(),
+        )
+    };
+    // A summary in the folder is a whole sweep's: none until this one is whole.
+    match std::fs::remove_file(&summary) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(format!("cannot remove {}: {e}", summary.display()))
+        }
+        _ => {}
+    }
+    let todo: Vec<usize> = ids
+        .iter()
+        .copied()
+        .filter(|id| !done.contains_key(id))
+        .collect();
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
@@ -453,36 +659,151 @@ fn run_main(a: &SweepArgs, sweep: &Sweep, ids: &[usize]) -> Result<i32, String> 
             a.file.display(),
             ids.len(),
             sweep.run_count(),
-            jobs.min(ids.len().max(1)),
+            jobs.min(todo.len().max(1)),
             a.shard
                 .map(|(i, n)| format!(", shard {i}/{n}"))
                 .unwrap_or_default(),
             dir.display()
         );
+        if resuming {
+            eprintln!(
+                "sweep: resuming: {} of the {} runs done already ({}), {} to run",
+                done.len(),
+                ids.len(),
+                progress_path.display(),
+                todo.len()
+            );
+        }
     }
-    let results = run_all(sweep, ids, jobs, &dir, a.quiet);
-    let name = match a.shard {
-        Some((i, n)) => format!("summary-{i}-of-{n}.csv"),
-        None => "summary.csv".into(),
-    };
-    let summary = dir.join(name);
-    let mut text = summary_header(sweep);
-    text.push('\n');
-    for (plan, o) in &results {
-        text.push_str(&summary_row(plan, sweep.run_count(), o));
-        text.push('\n');
+    let progress = Mutex::new(progress);
+    let ran = run_all(sweep, &todo, jobs, &dir, a.quiet, Some(&progress))?;
+    drop(progress);
+    for (plan, o) in &ran.done {
+        done.insert(plan.id, summary_row(plan, sweep.run_count(), o));
     }
-    std::fs::write(&summary, text)
-        .map_err(|e| format!("cannot write {}: {e}", summary.display()))?;
-    let failed = results.iter().filter(|(_, o)| o.status != "ok").count();
-    if !a.quiet {
+    if done.len() < ids.len() {
+        let Some(signal) = interrupt::requested() else {
+            return Err(format!(
+                "{} of {} runs did not end",
+                ids.len() - done.len(),
+                ids.len()
+            ));
+        };
         eprintln!(
-            "sweep: summary in {} ({failed} of {} runs not ok)",
-            summary.display(),
-            results.len()
+            "sweep: stopped by {}: {} of {} runs done, their rows in {}{}; no summary until all are done. Resume with:\n  {}",
+            interrupt::name(signal),
+            done.len(),
+            ids.len(),
+            progress_path.display(),
+            if ran.stopped > 0 {
+                format!(
+                    "; {} running run(s) stopped part-way (they run again)",
+                    ran.stopped
+                )
+            } else {
+                String::new()
+            },
+            resume_command(a, &dir)
+        );
+        return Ok(interrupt::exit_code(signal));
+    }
+    let summary_bytes = state::write_summary(&summary, &header, &done)?;
+    let not_ok: Vec<(usize, String, String)> = done
+        .iter()
+        .filter_map(|(&id, row)| {
+            let (status, detail) = status_and_detail(sweep, row);
+            (status != "ok").then_some((id, status, detail))
+        })
+        .collect();
+    let timeouts = not_ok.iter().filter(|(_, s, _)| s == "timeout").count();
+    let counts = format!(
+        "{} of {} runs not ok ({} failed, {timeouts} timed out)",
+        not_ok.len(),
+        done.len(),
+        not_ok.len() - timeouts
+    );
+    if a.quiet {
+        if let Some((id, status, detail)) = not_ok.first() {
+            eprintln!(
+                "sweep: {counts}, e.g. run {id} {status}: {detail}; summary in {}",
+                summary.display()
+            );
+        }
+    } else {
+        eprintln!(
+            "sweep: {} runs done in {:.1} s, {counts}; summary in {}",
+            done.len(),
+            started.elapsed().as_secs_f64(),
+            summary.display()
+        );
+        for (id, status, detail) in not_ok.iter().take(3) {
+            eprintln!("  run {id} {status}: {detail}");
+        }
+        if not_ok.len() > 3 {
+            eprintln!(
+                "  ... and {} more (the summary's detail column)",
+                not_ok.len() - 3
+            );
+        }
+        eprint!("{}", report::table(sweep, &done));
+        eprintln!("({})", report::legend(sweep));
+        let w = report::written(&dir, ids);
+        let progress_bytes = std::fs::metadata(&progress_path)
+            .map(|m| m.len())
+            .unwrap_or(0);
+        let total = w.tables.1 + w.bags.1 + w.other.1 + summary_bytes + progress_bytes;
+        let mut parts = Vec::new();
+        let span = |suffix: &str| match (ids.first(), ids.last()) {
+            (Some(&f), Some(&l)) if f != l => format!("run-{f:06}{suffix} ... run-{l:06}{suffix}"),
+            (Some(&f), _) => format!("run-{f:06}{suffix}"),
+            _ => String::new(),
+        };
+        if w.tables.0 > 0 {
+            parts.push(format!(
+                "{} run tables {} ({})",
+                w.tables.0,
+                span(w.table_suffix.unwrap_or(".csv")),
+                report::size(w.tables.1)
+            ));
+        }
+        if w.bags.0 > 0 {
+            parts.push(format!(
+                "{} bags {} ({})",
+                w.bags.0,
+                span(".mcap"),
+                report::size(w.bags.1)
+            ));
+        }
+        parts.push(format!(
+            "{} run scenarios and logs ({})",
+            w.other.0,
+            report::size(w.other.1)
+        ));
+        parts.push(format!(
+            "{} ({}) and {} ({})",
+            file_name(&summary),
+            report::size(summary_bytes),
+            file_name(&progress_path),
+            report::size(progress_bytes)
+        ));
+        eprintln!(
+            "sweep: {} written in {}: {}",
+            report::size(total),
+            dir.display(),
+            parts.join(", ")
         );
     }
-    Ok(0)
+    Ok(if not_ok.is_empty() || a.allow_failures {
+        0
+    } else {
+        1
+    })
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// Summary tables merged: every row once, sorted by run id, under the one header.

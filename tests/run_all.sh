@@ -84,6 +84,10 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 # Everything DDS runs in a namespace that has only loopback (tests/netns.sh): nothing reaches
 # a real network.
+# A sweep as a real Slurm job array (slurmctld, slurmd and munge from Debian's packages,
+# installed where missing), one task requeued part-way, the merge against one machine's run.
+phase "Slurm job array"
+bash tests/cluster/test_slurm_array.sh || rc=1
 phase "tests/py"
 bash tests/netns.sh "$venv/bin/python" -m pytest -q -p no:cacheprovider --durations=15 tests/py "$@" || rc=1
 # The rclpy tests of every distribution, side by side.

@@ -73,8 +73,10 @@ def test_closed_loop_sweep_of_the_otter_autopilot(tmp_path):
     started = time.monotonic()
     done = sweep(file, "--out", str(out), "--jobs", "3")
     wall = time.monotonic() - started
-    assert done.returncode == 0, done.stderr
+    # A failed run makes the sweep's exit status 1 (--allow-failures: 0).
+    assert done.returncode == 1, done.stderr
     assert "15/15 runs done (1 failed)" in done.stderr, done.stderr
+    assert "1 of 15 runs not ok (1 failed, 0 timed out)" in done.stderr, done.stderr
     rows = table(out / "summary.csv")
     print(f"closed-loop sweep: 15 runs in {wall:.1f} s")
     assert [int(r["run"]) for r in rows] == list(range(15))
@@ -130,7 +132,9 @@ def test_a_controller_that_never_answers_times_out_and_is_killed(tmp_path):
                     .replace("timeout_s: 90", "timeout_s: 4"))
     started = time.monotonic()
     done = sweep(file, "--out", str(tmp_path / "out"), "--quiet")
-    assert done.returncode == 0, done.stderr
+    # A timeout is not ok: exit 1, and one line says so even with --quiet.
+    assert done.returncode == 1, done.stderr
+    assert "1 of 1 runs not ok (0 failed, 1 timed out)" in done.stderr, done.stderr
     (r,) = table(tmp_path / "out" / "summary.csv")
     assert r["status"] == "timeout", r
     assert "outlived 4 s" in r["detail"], r
@@ -138,3 +142,36 @@ def test_a_controller_that_never_answers_times_out_and_is_killed(tmp_path):
     assert time.monotonic() - started < 4 + 2 * 3 + 5
     assert processes_with(marker) == []
     assert processes_with(str(tmp_path / "out" / "run-000000.yaml")) == []
+
+
+def test_sigint_stops_the_running_closed_loop_runs_and_a_resume_runs_them_again(tmp_path):
+    """SIGINT to a closed-loop sweep while its runs wait for their controller: both processes
+    of each run stopped (their groups), no row written for them (a resume runs them again),
+    exit 130 and the command that resumes."""
+    marker = f"sleep {150000 + os.getpid() % 50000}"
+    file = tmp_path / "wait.yaml"
+    file.write_text(SWEEP.format(scenario=SCENARIOS / "otter_autopilot.yaml",
+                                 controller=f"{marker}; true", domains=[next_domain(), next_domain()])
+                    .replace("seeds: 5", "seeds: 2").replace("[0.5, 1.25, 2.0]", "[1.25]")
+                    .replace("timeout_s: 90", "timeout_s: 60"))
+    out = tmp_path / "out"
+    cmd = [str(sim_binary()), "sweep", str(file), "--out", str(out), "--jobs", "2"]
+    p = subprocess.Popen(cmd, cwd=REPO, env=_child_env(0), stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while len(processes_with(marker)) < 2 or len(processes_with(str(out / "run-00000"))) < 2:
+        assert time.monotonic() < deadline, "the runs did not start"
+        assert p.poll() is None
+        time.sleep(0.05)
+    started = time.monotonic()
+    p.send_signal(2)
+    _, err = p.communicate(timeout=30)
+    # SIGINT to each group, up to 3 s, then SIGKILL: well within 10 s.
+    assert time.monotonic() - started < 10, err
+    assert p.returncode == 130, err
+    assert "stopped by SIGINT: 0 of 2 runs done" in err, err
+    assert "2 running run(s) stopped part-way" in err, err
+    assert f"--resume {out}" in err, err
+    assert processes_with(marker) == []
+    assert processes_with(str(out / "run-00000")) == []
+    assert not (out / "summary.csv").exists()
+    assert (out / "progress.csv").read_text().count("\n") == 2, "no row for a stopped run"

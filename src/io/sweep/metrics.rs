@@ -18,7 +18,9 @@ pub enum Aggregate {
     /// Trapezoidal integral over `t`, (unit of the value) s.
     Integral,
     /// The time of the first row from which the value stays within `target ± band` to the
-    /// end (NaN when the last row is outside).
+    /// end (of the window), in s. NaN when the last row is outside the band: the signal
+    /// never settled. A sweep's end table counts those ok runs apart (`never`); the summary
+    /// keeps NaN.
     Settle {
         target: f64,
         band: f64,

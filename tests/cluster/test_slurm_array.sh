@@ -175,7 +175,7 @@ done
 log2="$(ls "$out"/slurm-*_2.out)"
 grep -q 'stopped by SIGTERM' "$log2" \
   || { echo "test_slurm_array: task 2 was not stopped part-way" >&2; cat "$log2" >&2; exit 1; }
-resumed="$(grep -o 'resuming: [0-9]* of the 12 runs done already' "$log2" | grep -o '[0-9]*' | head -1)"
+resumed="$(grep -o 'resuming: [0-9]* of the 12 runs done already' "$log2" | grep -o "[0-9]*" | head -1 || true)"
 [ -n "$resumed" ] && [ "$resumed" -ge "$before" ] && [ "$resumed" -lt 12 ] \
   || { echo "test_slurm_array: task 2 did not resume part-way" >&2; cat "$log2" >&2; exit 1; }
 grep -q 'start 2$' "$log2"

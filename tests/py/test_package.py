@@ -5,7 +5,7 @@ build type ament_cargo, name/version/license equal to the Cargo package's (cargo
 installs under the Cargo name), every ROS package the example controllers import is an
 exec_depend, the files the launch file needs are installed to share/, and each controller's
 launch resolves to a scenario the simulator accepts (`vessel-sim check`) in the namespace the
-controller is started in. The colcon build itself: tools/colcon_check.sh (README)."""
+controller is started in. The colcon build itself: tools/colcon_check.sh (docs/see-it.md)."""
 
 import ast
 import importlib.util
@@ -62,9 +62,10 @@ def test_cargo_installs_what_the_launch_file_needs():
     bins = {b["name"]: b for b in CARGO["bin"]}
     assert mod.PACKAGE == CARGO["package"]["name"] and mod.EXECUTABLE in bins
     # cargo-ament-build installs a binary only when --features names its required features.
-    readme = (REPO / "README.md").read_text()
+    # The colcon workspace's build line is documented in docs/see-it.md.
+    see_it = (REPO / "docs" / "see-it.md").read_text()
     for feature in bins[mod.EXECUTABLE].get("required-features", []):
-        assert f"colcon build --cargo-args --release --features {feature}" in readme
+        assert f"colcon build --cargo-args --release --features {feature}" in see_it
 
 
 @pytest.mark.parametrize("controller", ["otter_autopilot", "supply_dp", "remus_autopilot"])

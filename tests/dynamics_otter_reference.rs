@@ -1,5 +1,5 @@
 //! The Otter's matrices and one-step derivative against Fossen's Python Vehicle
-//! Simulator (../shared/data/fossen/otter_matrices_pvs.json), to 1e-9 relative.
+//! Simulator (tests/data/reference/fossen/otter_matrices_pvs.json), to 1e-9 relative.
 
 mod dynamics_support;
 

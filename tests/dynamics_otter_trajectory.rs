@@ -1,12 +1,12 @@
 //! The Otter from rest with both propellers commanded to 100 rad/s, calm water, against
-//! PVS's own run (../shared/data/fossen/traj_otter_n100_100_nocurrent.csv: forward Euler,
+//! PVS's own run (tests/data/reference/fossen/traj_otter_n100_100_nocurrent.csv: forward Euler,
 //! h = 0.02 s). Our RK4 must reach PVS's steady surge speed within 0.5 % and x(120 s)
 //! within 1 %. The steady heave and trim are set by the payload weight and G: they do
 //! not depend on the integrator either.
 
 mod dynamics_support;
 
-use dynamics_support::{read_csv, shared_dir};
+use dynamics_support::{read_csv, reference_dir};
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::Environment;
 use vessel_sim::model::simulator::{Commands, Simulator, State};
@@ -14,7 +14,7 @@ use vessel_sim::model::Vector6;
 
 /// The last row of the reference trajectory: t, x, y, z, phi, theta, psi, u, ...
 fn reference_row(t_s: f64) -> Vec<f64> {
-    let table = read_csv(&shared_dir().join("data/fossen/traj_otter_n100_100_nocurrent.csv"));
+    let table = read_csv(&reference_dir().join("fossen/traj_otter_n100_100_nocurrent.csv"));
     assert_eq!(
         &table.header[..8],
         &["t", "x", "y", "z", "phi", "theta", "psi", "u"]
@@ -83,12 +83,12 @@ fn otter_reaches_pvs_steady_speed_and_distance() {
 
 /// The Otter with its payload inside the hydrostatic balance (`otter_consistent`) has
 /// thrust = drag at 2 k n^2 / X_u: the steady surge speed of MSS's otter.m run
-/// (../shared/data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv), a model that
+/// (tests/data/reference/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv), a model that
 /// differs from PVS in added mass and inertia but not in surge thrust and damping.
 /// With its propellers stopped it stays where it is.
 #[test]
 fn consistent_otter_reaches_mss_steady_speed_and_rests_when_stopped() {
-    let mss = read_csv(&shared_dir().join("data/fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv"));
+    let mss = read_csv(&reference_dir().join("fossen/traj_otter_mss_rk4_n100_100_nocurrent.csv"));
     let u_mss = mss.rows.last().unwrap()[mss.col("u")];
     for (speed, expect) in [(100.0, Some(u_mss)), (0.0, None)] {
         let loaded = VesselConfig::from_catalogue("otter_consistent")

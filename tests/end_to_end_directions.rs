@@ -14,7 +14,7 @@ use vessel_sim::model::vessel::Restoring;
 use vessel_sim::model::Vector6;
 
 mod dynamics_support;
-use dynamics_support::{parse_csv, shared_dir, Table};
+use dynamics_support::{parse_csv, reference_dir, Table};
 
 const RHO_WATER: f64 = 1025.0;
 const G: f64 = 9.81;
@@ -219,7 +219,7 @@ struct MssDrift {
 }
 
 fn mss_drift() -> MssDrift {
-    let path = shared_dir().join("data/raos/mss_supply_veres/supply_mss_vessel.json");
+    let path = reference_dir().join("raos/mss_supply_veres/supply_mss_vessel.json");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let flat = |x: &serde_json::Value| -> Vec<f64> {

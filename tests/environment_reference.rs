@@ -1,4 +1,4 @@
-//! Environment models against Fossen's MSS numbers (../shared/data/fossen, see its README):
+//! Environment models against Fossen's MSS numbers (tests/data/reference/fossen, see its README):
 //! wave spectra, Blendermann and Isherwood wind coefficients and loads, encounter frequency.
 
 use std::f64::consts::PI;
@@ -14,11 +14,11 @@ use vessel_sim::model::environment::wind_coefficients::{
 use vessel_sim::model::Vector6;
 
 mod dynamics_support;
-use dynamics_support::{read_text_csv, shared_dir as shared, Table};
+use dynamics_support::{read_text_csv, reference_dir, Table};
 
-/// A CSV file in shared/data/fossen, as text cells (some columns are names).
+/// A CSV file in tests/data/reference/fossen, as text cells (some columns are names).
 fn csv(name: &str) -> Table<String> {
-    read_text_csv(&shared().join("data/fossen").join(name))
+    read_text_csv(&reference_dir().join("fossen").join(name))
 }
 
 fn num(s: &str) -> f64 {

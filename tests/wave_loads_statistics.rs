@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use csv_table::read_csv;
-use rao_support::{repo_config, shared_dir};
+use rao_support::{reference_dir, repo_config};
 use vessel_sim::config::rao_files::read_mss_json;
 use vessel_sim::model::environment::rao::{Complex, RaoTable, VesselRaos};
 use vessel_sim::model::environment::wave_loads::WaveLoadModel;
@@ -357,7 +357,7 @@ fn newman_form_equals_the_double_sum() {
 #[test]
 fn encounter_frequency_matches_mss_and_arises_from_motion() {
     // Eq. (25) against MSS's encounter.m.
-    let mss = read_csv(&shared_dir().join("data/fossen/encounter_frequency_mss.csv"));
+    let mss = read_csv(&reference_dir().join("fossen/encounter_frequency_mss.csv"));
     for v in &mss.rows {
         let we = encounter_frequency(v[0], v[1], v[2].to_radians());
         assert!(

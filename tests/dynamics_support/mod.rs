@@ -1,18 +1,18 @@
-//! Shared helpers of the dynamics tests: where ../shared/data is, JSON matrices, CSV tables.
+//! Shared helpers of the dynamics tests: where the reference data is, JSON matrices, CSV tables.
 #![allow(dead_code)]
 
 use vessel_sim::model::{Matrix3, Matrix6, Vector6};
 
-#[path = "../shared_data/mod.rs"]
-mod shared_data;
-pub use shared_data::shared_dir;
+#[path = "../reference_data/mod.rs"]
+mod reference_data;
+pub use reference_data::reference_dir;
 
 mod csv;
 #[allow(unused_imports)] // not every test reads CSV tables
 pub use csv::*;
 
 pub fn fossen_json(name: &str) -> serde_json::Value {
-    let path = shared_dir().join("data/fossen").join(name);
+    let path = reference_dir().join("fossen").join(name);
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     serde_json::from_str(&text).unwrap()

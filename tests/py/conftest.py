@@ -50,15 +50,10 @@ from cyclonedds.util import duration  # noqa: E402
 import ros_types as rt  # noqa: E402
 
 
-def shared_dir():
-    """The read-only shared data: $VESSEL_SIM_SHARED, else <repo>/../shared, else /work/shared."""
-    env = os.environ.get("VESSEL_SIM_SHARED")
-    if env:
-        return pathlib.Path(env)
-    beside = REPO.parent / "shared"
-    if beside.is_dir():
-        return beside
-    return pathlib.Path("/work/shared")
+def reference_dir():
+    """The repository's reference data (tests/data/reference; each folder's README.md says
+    where its files came from)."""
+    return REPO / "tests" / "data" / "reference"
 
 
 def sim_binary():

@@ -3,7 +3,6 @@ closed-loop harness over cyclonedds (a controller that runs the examples' contro
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -15,15 +14,10 @@ for p in (EXAMPLES, TOOLS):
         sys.path.insert(0, str(p))
 
 
-def shared_dir() -> Path:
-    """VESSEL_SIM_SHARED, else <repo>/../shared, else /work/shared."""
-    env = os.environ.get("VESSEL_SIM_SHARED")
-    if env:
-        return Path(env)
-    beside = REPO.parent / "shared"
-    if beside.is_dir():
-        return beside
-    return Path("/work/shared")
+def reference_dir() -> Path:
+    """The repository's reference data (tests/data/reference; each folder's README.md says
+    where its files came from)."""
+    return REPO / "tests" / "data" / "reference"
 
 
 def rk4(f, x, dt):

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from loop_support import rk4, shared_dir
+from loop_support import reference_dir, rk4
 from otter_autopilot.control_law import (
     AutopilotTuning,
     HeadingSpeedAutopilot,
@@ -22,12 +22,12 @@ import marine_frames
 
 @pytest.fixture(scope="module")
 def otter_ref():
-    return json.loads((shared_dir() / "data/fossen/otter_matrices_pvs.json").read_text())
+    return json.loads((reference_dir() / "fossen/otter_matrices_pvs.json").read_text())
 
 
 @pytest.fixture(scope="module")
 def supply_ref():
-    return json.loads((shared_dir() / "data/fossen/supply_main_mss.json").read_text())
+    return json.loads((reference_dir() / "fossen/supply_main_mss.json").read_text())
 
 
 # ---------- frames ----------

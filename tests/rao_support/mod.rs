@@ -1,15 +1,15 @@
-//! Helpers shared by the RAO and wave-load tests: where the shared reference data is,
+//! Helpers shared by the RAO and wave-load tests: where the reference data is,
 //! scratch files for bad-input cases.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
-#[path = "../shared_data/mod.rs"]
-mod shared_data;
-pub use shared_data::shared_dir;
+#[path = "../reference_data/mod.rs"]
+mod reference_data;
+pub use reference_data::reference_dir;
 
 pub fn raos_dir() -> PathBuf {
-    shared_dir().join("data/raos")
+    reference_dir().join("raos")
 }
 
 /// The repository's own config/ folder.

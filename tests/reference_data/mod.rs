@@ -1,17 +1,10 @@
-//! Where the read-only reference data is, for every test that reads it.
+//! Where the reference data is, for every test that reads it: the repository's own copy
+//! under `tests/data/reference` (each folder's README.md says where its files came from).
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
-/// The shared/ folder: `VESSEL_SIM_SHARED` if set, else `<repo>/../shared` (where CI puts
-/// its copy), else `/work/shared`.
-pub fn shared_dir() -> PathBuf {
-    if let Ok(p) = std::env::var("VESSEL_SIM_SHARED") {
-        return PathBuf::from(p);
-    }
-    let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if beside.join("data").is_dir() {
-        return beside;
-    }
-    PathBuf::from("/work/shared")
+/// `<repo>/tests/data/reference`.
+pub fn reference_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference")
 }

@@ -1,4 +1,4 @@
-# The run of ../shared/data/fossen/traj_otter_n100_100_nocurrent.csv: the Otter from rest,
+# The run of tests/data/reference/fossen/traj_otter_n100_100_nocurrent.csv: the Otter from rest,
 # both propellers commanded to 100 rad/s, calm water, 120 s.
 #   vessel-sim batch config/scenarios/otter_pvs_step.yaml --out otter.csv
 simulation:

@@ -1,6 +1,6 @@
 # Maritime Robotics Otter USV (L = 2.0 m, B = 1.08 m), as Fossen's Python Vehicle Simulator
 # (PVS) models it: vehicles/otter.py, class otter(), default constructor, commit c717e07
-# (../shared/data/fossen/otter_matrices_pvs.json lists the parameters and matrices).
+# (tests/data/reference/fossen/otter_matrices_pvs.json lists the parameters and matrices).
 # Units: SI (kg, m, s, N, rad/s); matrices about CO (midships, waterline), BODY x fwd,
 # y stbd, z down. Every number below is PVS's, or derived from PVS's parameters as noted.
 name: otter

@@ -1,6 +1,6 @@
 # REMUS 100 AUV (L = 1.6 m, diameter 0.19 m), as Fossen's Python Vehicle Simulator models
 # it: vehicles/remus100.py, commit c717e07 (matrices listed in
-# ../shared/data/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
+# tests/data/reference/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
 # Every term of PVS's remus100.dynamics is here: the hull's lift and drag in the angle of
 # attack (Beard and McLain's wing form), the linear damping that fades as exp(-3 U_r), the
 # cross-flow drag, the propeller with K_T(J), K_Q(J) and its torque's roll moment, the tail

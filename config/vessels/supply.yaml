@@ -1,6 +1,6 @@
 # Offshore supply vessel of Fossen's MSS toolbox (ShipX/Veres data, HYDRO/vessels_shipx/
-# supply/supply.mat; ../shared/data/fossen/supply_main_mss.json and
-# ../shared/data/raos/mss_supply_veres/). Lpp = 82.8 m, B = 19.2 m, T = 6 m, m = 6362 t.
+# supply/supply.mat; tests/data/reference/fossen/supply_main_mss.json and
+# tests/data/reference/raos/mss_supply_veres/). Lpp = 82.8 m, B = 19.2 m, T = 6 m, m = 6362 t.
 # CO at Lpp/2 on the waterline; SI units.
 # From the data: mass, M_RB (hence CG and inertia about CO), M_A = A(w = 3.14 rad/s) as
 # the high-frequency added mass, GM_T, GM_L, displacement.

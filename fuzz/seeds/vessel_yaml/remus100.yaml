@@ -1,6 +1,6 @@
 # REMUS 100 AUV (L = 1.6 m, diameter 0.19 m), as Fossen's Python Vehicle Simulator models
 # it: vehicles/remus100.py, commit c717e07 (matrices listed in
-# ../shared/data/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
+# tests/data/reference/fossen/other_vessels_matrices_pvs.json). SI; CO at the centre of the hull.
 # The tail rudder and stern planes are PVS's (lift 1/2 rho U^2 A C_L delta, induced drag
 # 1/2 rho U^2 A C_L delta^2); not modelled here: the advance-ratio dependence of the
 # propeller and the hull's own lift (PVS forceLiftDrag).

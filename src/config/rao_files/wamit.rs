@@ -1,7 +1,7 @@
 //! WAMIT numeric output: `.2`/`.3` (and `.3fk`, `.3sc`) first-order excitation, `.8`/`.9`
 //! mean drift. Nondimensional (rho, g, ULEN), period column, degrees, e^{+i omega t},
 //! WAMIT axes (x forward, y port, z up, beta counter-clockwise from +x) -> SI Fossen axes.
-//! The format notes are in shared/data/raos/WAMIT_FORMAT.md.
+//! The format as read here is described in docs/wamit-format.md.
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;

@@ -13,7 +13,7 @@ the rclpy nodes turn the sensor messages into these calls (`marine_frames` for t
 
 Both assume the sensor axes aligned with the body axes (the catalogue mounts them so) and
 hold the last sample between samples; `estimate(t)` extrapolates the heading to t with the
-last yaw rate. Equations: ../shared/docs/sensors.md.
+last yaw rate. Equations: docs/sensor-models.md.
 
 `TickGate` makes a lockstep run deterministic: the simulator delivers a tick's samples after
 that tick's /clock, so which of them a controller has seen when it answers depends on timing;

@@ -1,7 +1,7 @@
 //! Sensors: what a controller at sea really sees. Measurement functions of the vehicle
 //! state, its acceleration nu_dot (the RK4 mean over the step, as published on `accel`),
 //! the environment sample and the sensor's mounting, plus seeded noise processes.
-//! Equations: ../shared/docs/sensors.md. NED/FRD throughout: a sensor's own axes are
+//! Equations: docs/sensor-models.md. NED/FRD throughout: a sensor's own axes are
 //! its mounting rotation applied to BODY (FRD) axes; the ROS layer turns them into FLU.
 //!
 //! One concept per file: `noise` (white, Gauss-Markov, random walk, turn-on bias, scale

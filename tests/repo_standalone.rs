@@ -34,6 +34,7 @@ fn tracked_files(root: &Path) -> Vec<PathBuf> {
         _ => {
             let mut files = Vec::new();
             walk(root, Path::new(""), &mut files);
+            files.sort();
             files
         }
     }
@@ -50,11 +51,13 @@ fn walk(root: &Path, rel: &Path, files: &mut Vec<PathBuf>) {
         let Ok(kind) = entry.file_type() else {
             continue;
         };
+        if name == ".git" {
+            continue; // a folder, or in a worktree a file naming the main checkout's
+        }
         if kind.is_dir() {
             let at_top = rel.as_os_str().is_empty();
             let in_fuzz = rel == Path::new("fuzz");
-            let ignored = name == ".git"
-                || name == "__pycache__"
+            let ignored = name == "__pycache__"
                 || (at_top && (name == "target" || name == "out" || name.starts_with(".venv")))
                 || (in_fuzz && ["target", "corpus", "artifacts", "coverage"].contains(&&*name));
             if !ignored {
@@ -80,7 +83,7 @@ fn offence(line: &str) -> Option<String> {
     }
     for needle in [&sibling_sub, &sibling_docs] {
         if let Some(i) = line.find(needle.as_str()) {
-            // `shared/data` as a path of its own or the tail of one, not `my_shared/data`.
+            // The folder as a path of its own or the tail of one, not a `my_` + `shared` one.
             let before = line[..i].chars().next_back();
             if !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '-') {
                 return Some(format!("`{needle}`: the folder beside the checkout"));
@@ -111,8 +114,8 @@ fn offence(line: &str) -> Option<String> {
             let before = line[..i].chars().next_back();
             let starts_path = match before {
                 None => true,
-                // `file:///work/...` is a local path; `https://host/work/...` and
-                // `a//work` are not.
+                // After `file://` it is a local path; after a URL's host, or `a//`, it is
+                // not.
                 Some('/') => line[..i].ends_with("file://"),
                 // `tests/work/`, `$HOME/work`, `~/work`, `./work`: relative or per user.
                 Some(c) => !(c.is_alphanumeric() || "_-.~$}".contains(c)),
@@ -122,8 +125,8 @@ fn offence(line: &str) -> Option<String> {
             }
         }
     }
-    for users in [":\\Users\\", ":/Users/"] {
-        if line.contains(users) {
+    for users in [[":\\", "Users\\"].concat(), [":/", "Users/"].concat()] {
+        if line.contains(&users) {
             return Some("a Windows home folder".to_string());
         }
     }
@@ -172,11 +175,11 @@ fn no_tracked_file_points_outside_the_repository() {
 fn the_matcher_flags_outside_paths_and_spares_system_paths_and_urls() {
     let s = |parts: &[&str]| parts.concat();
     let bad = [
-        s(&["see ", "..", "/shared/docs/physics.md"]),
+        s(&["see ", "..", "/shared", "/docs/physics.md"]),
         s(&["read ", "..", "/shared"]),
         s(&["`", "..", "/shared`"]),
         s(&["//! The format notes are in ", "shared/", "data/raos/X.md."]),
-        s(&["path = ", "\"", "/", "work", "/shared/data\""]),
+        s(&["path = ", "\"", "/", "work", "/shared", "/data\""]),
         s(&["cd ", "/", "root", "/ws"]),
         s(&["cd ", "/", "root"]),
         s(&["it lives in ", "/", "work", "."]),

@@ -224,8 +224,5 @@ fn the_walk_without_git_covers_every_tracked_file() {
         .filter(|f| root.join(f).is_file() && !walked.contains(*f))
         .map(|f| f.display().to_string())
         .collect();
-    assert!(
-        missing.is_empty(),
-        "tracked but not walked: {missing:?}"
-    );
+    assert!(missing.is_empty(), "tracked but not walked: {missing:?}");
 }

@@ -43,7 +43,7 @@ def test_package_xml_as_colcon_reads_it():
     ros_pkgs = {"rclpy", "std_msgs", "std_srvs", "geometry_msgs", "nav_msgs", "sensor_msgs", "launch", "launch_ros",
                 "visualization_msgs", "rosgraph_msgs", "tf2_msgs", "diagnostic_msgs"}
     imported = set()
-    for f in [*REPO.glob("examples/*/*.py"), REPO / "launch" / "vessel_sim.launch.py"]:
+    for f in [*REPO.glob("examples/*.py"), *REPO.glob("examples/*/*.py"), REPO / "launch" / "vessel_sim.launch.py"]:
         for node in ast.walk(ast.parse(f.read_text())):
             if isinstance(node, ast.ImportFrom) and node.module:
                 imported.add(node.module.split(".")[0])

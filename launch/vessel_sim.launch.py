@@ -10,7 +10,7 @@ Arguments:
                      (examples/scenarios/<controller>.yaml), or the embedded default without one
   namespace          the simulator's namespace (`-r __ns:=`); empty: the scenario's
   controller         none | otter_autopilot | supply_dp | remus_autopilot (examples/<name>/node.py,
-                     run in the scenario's namespace with use_sim_time, as the README runs it)
+                     run in the scenario's namespace with use_sim_time, as docs/controllers.md runs it)
   controller_params  "name:=value ..." for the controller (`-p` each)
   binary             run this vessel-sim binary instead of the installed package's executable
 

@@ -377,7 +377,7 @@ fn parameters_can_be_listed_and_set_by_dotted_name() {
     );
 }
 
-/// The YAML examples in `config::environment`'s documentation (copied into the README).
+/// The YAML examples in `config::environment`'s documentation (copied into docs/environment.md).
 fn doc_examples() -> Vec<String> {
     let src = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),

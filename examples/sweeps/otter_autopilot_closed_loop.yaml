@@ -1,5 +1,5 @@
 # The Otter autopilot (examples/otter_autopilot/node.py) in lockstep with the node over
-# 10 seeds x 3 sea states, each pair on a ROS domain of its own (README, Sweeps). From the
+# 10 seeds x 3 sea states, each pair on a ROS domain of its own (docs/sweeps.md). From the
 # repository's folder, with rclpy in python3 (see "Controllers in the loop"):
 #   target/release/vessel-sim sweep examples/sweeps/otter_autopilot_closed_loop.yaml --jobs 2
 scenario: ../scenarios/otter_autopilot.yaml

@@ -1,6 +1,6 @@
 # The Otter under way (both propellers at 100 rad/s) in the default scenario's sea, wind and
 # current, its starboard propeller failing at a random time: 20 seeds x 3 sea states x 4 wave
-# directions, 240 runs (README, Sweeps):
+# directions, 240 runs (docs/sweeps.md):
 #   target/release/vessel-sim sweep examples/sweeps/otter_thruster_failure.yaml --out failure-runs
 scenario: default
 seed: 1                    # the sweep's seed: every run's random draws

@@ -1,4 +1,4 @@
-"""The README's Otter autopilot figures over real DDS, both catalogue Otters: the control law
+"""The Otter autopilot figures of docs/testing.md over real DDS, both catalogue Otters: the control law
 of examples/otter_autopilot (cyclonedds as its transport) against the simulator in lockstep
 (deterministic: one seed, one trajectory) in a moderate sea (JONSWAP Hs 1.25 m) with 8 m/s
 wind and a 0.4 m/s current. `otter_consistent` holds the heading to 1.17 deg RMS; PVS's
@@ -44,8 +44,8 @@ def test_otter_autopilot_holds_the_heading_as_the_readme_says(sim, vessel, resul
     rms = _rms_heading_error(sim, vessel)
     results[vessel] = rms
     reached, bound = EXPECTED[vessel]
-    assert rms < bound, f"{vessel}: RMS {rms:.3f} deg (README: {reached})"
-    # Lockstep is deterministic: a figure far below the README's means the run changed too.
-    assert rms > 0.8 * reached, f"{vessel}: RMS {rms:.3f} deg, README {reached}: update the README"
+    assert rms < bound, f"{vessel}: RMS {rms:.3f} deg (docs/testing.md: {reached})"
+    # Lockstep is deterministic: a figure far below docs/testing.md's means the run changed too.
+    assert rms > 0.8 * reached, f"{vessel}: RMS {rms:.3f} deg, docs/testing.md {reached}: update docs/testing.md"
     if len(results) == 2:
         assert results["otter"] > results["otter_consistent"], "PVS's otter holds its heading worse"

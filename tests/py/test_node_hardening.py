@@ -262,7 +262,7 @@ def test_a_flood_of_mixed_commands_and_malformed_payloads_leaves_the_loop_on_tim
     # The tick thread under SCHED_FIFO (`realtime_priority`): the scheduler then runs it
     # ahead of the other work on this shared 2-core machine, whose load otherwise decides
     # the jitter of both phases; the flood's own cost at normal priority is measured by
-    # tests/bench/run_flood.sh (README, Benchmarks).
+    # tests/bench/run_flood.sh (docs/benchmarks.md).
     text = scenario_yaml(mode="realtime", rate_hz=100, namespace=NS, vessel="remus100",
                          ros_extra="command_timeout_s: 30.0")
     text = text.replace("simulation:\n", "simulation:\n  realtime_priority: 50\n")
@@ -357,7 +357,7 @@ def test_a_flood_of_mixed_commands_and_malformed_payloads_leaves_the_loop_on_tim
     # phase 40,000 or more, under a load of 5-10). The writer is reliable (the
     # node's readers are), and under load the reliable exchange between Cyclone's writer
     # and RustDDS's reader sometimes collapses for a phase (a few thousand commands/s sent,
-    # fewer taken; README, Known limitations): the figures printed below show each phase.
+    # fewer taken; docs/limitations.md): the figures printed below show each phase.
     assert any(sent > 0.8 * FLOOD_RATE and taken > 0.5 * FLOOD_RATE for sent, taken in rates), rates
     # The loop stayed on time: p99 jitter as without the flood (the median of the 1 s
     # windows' p99 against the quiet windows'; the margin, the 1 ms p99 of the node

@@ -9,7 +9,7 @@ Fixtures:
 - `ros` (factory): `ros(domain)` gives a `RosPeer`: an rclpy context, node and executor of its
   own on that domain, shut down at teardown.
 - `example` (factory): `example(path, *ros_args, domain=...)` runs an examples/*/node.py as the
-  README does (`python3 node.py --ros-args ...`) with this venv's interpreter, stopped at teardown.
+  docs/controllers.md does (`python3 node.py --ros-args ...`) with this venv's interpreter, stopped at teardown.
 """
 
 import functools

@@ -1,4 +1,4 @@
-"""The three example controllers (examples/*/node.py) run as the README runs them, with real
+"""The three example controllers (examples/*/node.py) run as docs/controllers.md runs them, with real
 rclpy, against the simulator on its example scenarios: in lockstep, and in real time (the same
 scenario with `simulation.mode: realtime`). The thresholds are those of the cyclonedds
 closed-loop tests (tests/py/test_closed_loop_*.py, the examples' control laws over another
@@ -51,7 +51,7 @@ def wrap_deg(a):
 class Example:
     name: str  # examples/<name>/node.py and examples/scenarios/<name>.yaml
     namespace: str
-    ros_args: tuple  # as the README passes them
+    ros_args: tuple  # as docs/controllers.md passes them
     command_type: type
     command_topic: str
     settled_s: float  # after the first command

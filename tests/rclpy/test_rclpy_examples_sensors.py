@@ -1,5 +1,5 @@
 """The Otter and REMUS example nodes on their sensors (`use_sensors:=true`) instead of the
-ground truth, in lockstep on their example scenarios, as the README runs them. The
+ground truth, in lockstep on their example scenarios, as docs/controllers.md runs them. The
 thresholds hold against the ground truth (`odom`, recorded by an observer of the test's own);
 beside it the test prints the error the controller believed it had (from the node's own
 `estimate`) and the estimation error (estimate against truth at the same stamp). Four runs

@@ -2,7 +2,7 @@
 namespaces, types and sizes, and their content against the node's own topics of the same
 tick and the vessel file: the sea patch's centre vertex is `environment/wave_elevation` (the
 grid is centred where the environment sample read it), the thrust arrows are the thrust the
-vessel file's curve gives at the scenario's shaft speed, scaled as the README says, the wind
+vessel file's curve gives at the scenario's shaft speed, scaled as docs/see-it.md says, the wind
 and current arrows are `environment/wind` and `environment/current`, the environment
 wrench's arrow is `wrench/environment`, and the track ends at the odometry's position."""
 
@@ -30,7 +30,7 @@ environment:
   current: {{speed_mps: 0.4, direction_to_deg: 90}}
   waves: {{spectrum: jonswap, hs_m: 1.5, tp_s: 6.0, direction_from_deg: 30}}
 """
-CELLS = 24  # grid cells per side (README)
+CELLS = 24  # grid cells per side (docs/see-it.md)
 
 
 def by_stamp(msgs):

@@ -22,7 +22,7 @@ environment:
   current: {speed_mps: 0.3, direction_to_deg: 90}
   waves: {spectrum: jonswap, hs_m: 0.8, tp_s: 4.5, direction_from_deg: 0}
 """
-# What the README's topic table promises, as ROS 2 type names.
+# What the topic table of docs/ros-interface.md promises, as ROS 2 type names.
 EXPECTED = {
     f"{NS}/odom": "nav_msgs/msg/Odometry",
     f"{NS}/pose": "geometry_msgs/msg/PoseStamped",
@@ -81,9 +81,9 @@ def test_every_published_topic_with_default_and_sensor_data_qos(sim, ros):
         peer.spin_until(graph_complete, timeout=10.0, what="the node's publishers in the graph")
     except AssertionError:
         missing = {t: ty for t, ty in EXPECTED.items() if published.get(t, (None,))[0] != ty}
-        raise AssertionError(f"not published by /otter/vessel_sim with the README's type: {missing}") from None
+        raise AssertionError(f"not published by /otter/vessel_sim with the type of docs/ros-interface.md: {missing}") from None
 
-    # The README's QoS: rclcpp's default (reliable, volatile) but /tf_static (transient local).
+    # The QoS of docs/ros-interface.md: rclcpp's default (reliable, volatile) but /tf_static (transient local).
     for topic, (_, qos) in published.items():
         assert qos.reliability == ReliabilityPolicy.RELIABLE, topic
         if topic in ON_EVENT:

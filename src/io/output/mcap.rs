@@ -4,7 +4,7 @@
 //! statistics, summary offsets) that readers use to find it all without a scan.
 //!
 //! CRCs are written as 0, which the spec defines as "not computed". A few hundred lines
-//! of records instead of the `mcap` crate and its dependencies (see the README).
+//! of records instead of the `mcap` crate and its dependencies (see docs/batch.md).
 
 use std::collections::BTreeMap;
 use std::io::Write;

@@ -3,7 +3,7 @@
 //!
 //! The table's rows are gathered in blocks of about 256 KiB and encoded and written a
 //! block at a time. A second thread for the encoding was measured and gained nothing on
-//! these shared 2-core machines (the README's Benchmarks), so the run stays on one core.
+//! these shared 2-core machines (docs/benchmarks.md), so the run stays on one core.
 
 #[cfg(feature = "ros")]
 pub mod bag;

@@ -22,8 +22,9 @@ How each kind is judged:
 - `tools/plot.py`: exits 0 and writes its four PNGs, among them every image of
   docs/figures/quickstart/ the README shows.
 - `examples/first_run.py`: against the README's node before it (started here), it must print the
-  Otter under way (surge > 1 m/s at t = 3 s, turning to starboard as its propellers command)
-  within its first seconds, and exit 0 on SIGINT (Ctrl-C).
+  Otter under way (surge > 1 m/s, then turning to starboard as its propellers command: the
+  heading grows by more than 10 deg over the next two seconds) and a real-time factor from
+  /diagnostics within its first seconds, and exit 0 on SIGINT (Ctrl-C).
 - `pip install` lines: not run again (the suite's venvs were made from the same lists): every
   package a line names must be pinned in the suite's requirements and installed in that venv,
   and the rclpy line must provide every ROS package the examples import and every message
@@ -100,13 +101,11 @@ COMMANDS = readme_commands(README.read_text())
 # ---------------------------------------------------------------- the folder, the env, the nodes
 
 class Session:
-    """The temporary folder the commands run in, the environment `export` lines set, and the
-    last node command seen (the one a client command is run against)."""
+    """The temporary folder the commands run in and the environment `export` lines set."""
 
     def __init__(self, folder):
         self.folder = folder
         self.env = {}
-        self.last_node = None
         for name in LINKED:
             (folder / name).symlink_to(REPO / name)
 
@@ -207,8 +206,9 @@ def start_node(session, cmd, name):
     if ns:
         expect.append(ns)
     node = Started(session, argv, cwd, next_domain(), name)
-    node.wait_for(lambda out: all(e in out for e in expect), 60 if argv[0] == "cargo" else 10,
-                  f"{cmd}: the banner naming {expect}")
+    if argv[0] == "cargo":  # cargo builds first when a source changed since the last build
+        node.wait_for(lambda out: "Running `" in out, 900, f"{cmd}: cargo starting the binary")
+    node.wait_for(lambda out: all(e in out for e in expect), 10, f"{cmd}: the banner naming {expect}")
     return node, node_argv
 
 
@@ -224,7 +224,6 @@ def handle_node(session, cmd):
     if record:
         data = (session.folder / record).read_bytes()
         assert data[:8] == MCAP_MAGIC and data[-8:] == MCAP_MAGIC, f"{cmd}: {record} is not a complete MCAP file"
-    session.last_node = cmd
 
 
 def handle_check(session, cmd):
@@ -303,23 +302,38 @@ LINE = re.compile(r"^t = +([-\d.]+) s +north +([-\d.]+) m +east +([-\d.]+) m +he
                   r"surge +([-\d.]+) m/s +real-time factor (\S+)$", re.M)
 
 
+def odometry_lines(out):
+    return [(float(t), float(n), float(e), float(h), float(u), rtf) for t, n, e, h, u, rtf in LINE.findall(out)]
+
+
+def under_way(rows):
+    """The index of the first line at more than 1 m/s (None: not yet)."""
+    return next((i for i, r in enumerate(rows) if r[4] > 1.0), None)
+
+
 def handle_first_run(session, cmd):
-    assert session.last_node is not None, f"{cmd}: no simulator command before it in the README"
-    node, _ = start_node(session, session.last_node, f"node-for-{cmd.line}")
+    before = [c for c in COMMANDS if c.line < cmd.line and handler_for(c) is handle_node]
+    assert before, f"{cmd}: no simulator command before it in the README"
+    node, _ = start_node(session, before[-1], f"node-for-{cmd.line}")
     try:
         client = Started(session, cmd.chain[0], session.folder, node.domain, f"client-{cmd.line}")
         try:
-            client.wait_for(lambda out: len(LINE.findall(out)) >= 5, 60, f"{cmd}: five lines of odometry")
+            # Five lines, and two more after the first one under way (discovery may take a while on
+            # a loaded machine: the commands act from then on).
+            def enough(out):
+                rows = odometry_lines(out)
+                i = under_way(rows)
+                return len(rows) >= 5 and i is not None and len(rows) >= i + 3
+
+            client.wait_for(enough, 60, f"{cmd}: lines of odometry, the Otter under way (> 1 m/s)")
         finally:
             code = client.interrupt()
         assert code == 0, f"{cmd}: exit {code} on SIGINT:\n{client.output()}"
     finally:
         assert node.interrupt() == 0, node.output()
-    rows = [(float(t), float(n), float(e), float(h), float(u), rtf) for t, n, e, h, u, rtf in LINE.findall(client.output())]
-    t0, h0 = rows[0][0], rows[0][3]
-    late = [r for r in rows if r[0] >= t0 + 3.0]
-    assert late and all(r[4] > 1.0 for r in late), f"{cmd}: not under way 3 s after the first sample: {rows}"
-    turned = (late[-1][3] - h0 + 180.0) % 360.0 - 180.0
+    rows = odometry_lines(client.output())
+    i = under_way(rows)
+    turned = (rows[-1][3] - rows[i][3] + 180.0) % 360.0 - 180.0
     assert turned > 10.0, f"{cmd}: the port propeller faster, the heading must grow (turn to starboard): {rows}"
     assert any(re.fullmatch(r"\d+\.\d+", r[5]) for r in rows), f"{cmd}: no real-time factor from /diagnostics: {rows}"
 

@@ -22,10 +22,11 @@ spec:
       containers:
         - name: sweep
           image: registry.example/vessel-sim:latest   # an image with vessel-sim and the sweep's files
+          workingDir: /sim                             # the checkout's folder in the image
           command: ["/bin/sh", "-c"]
           args:
             - >-
-              exec vessel-sim sweep /work/examples/sweeps/otter_thruster_failure.yaml
+              exec vessel-sim sweep examples/sweeps/otter_thruster_failure.yaml
               --shard $((JOB_COMPLETION_INDEX + 1))/4
               --resume /runs
               --jobs 1

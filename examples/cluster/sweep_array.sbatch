@@ -15,6 +15,7 @@
 # own ids, progress-I-of-N.csv and summary-I-of-N.csv its own shard's), and set the partition,
 # time and memory of your site. One task uses --cpus-per-task threads.
 #SBATCH --job-name=vessel-sim-sweep
+# Task ids 1..N are the shards' numbers: give --array=1-N (not 0-based).
 #SBATCH --array=1-4
 #SBATCH --cpus-per-task=1
 # Preempted or requeued (`scontrol requeue`, a node lost), a task starts again from the top:

@@ -1,6 +1,7 @@
 //! YAML -> validated typed structs. Errors name the file, the line, the key path and
 //! what was expected. File reading happens here, never in `model`.
 
+pub mod command_limits;
 pub mod embedded;
 pub mod environment;
 pub mod error;

@@ -43,6 +43,7 @@ use serde::Deserialize;
 use super::environment::{
     build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
 };
+use super::command_limits as cl;
 use super::error::{join_path, parse_value, parse_yaml};
 use super::limits::{self as lim, Range};
 use super::rao_files::load_vessel_raos;
@@ -58,6 +59,7 @@ use crate::model::environment::{Environment, HullLoads};
 use crate::model::integrator::Method;
 use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, Simulator, State, ThrusterState};
+use crate::model::thrusters::Orientation;
 use crate::model::Vector6;
 
 /// The embedded default scenario: the Otter (see config/scenarios/default.yaml).
@@ -518,13 +520,28 @@ impl Scenario {
                 "expected |pitch| < 90 deg (zyx Euler angles)".into(),
             ));
         }
-        // A shaft speed command beyond its thruster's range is saturated to it (as a ROS
-        // command is), but must be a shaft speed at all.
+        // A command a file gives is within the vessel's limits, or refused with the limit
+        // and the likely unit mistake (config::command_limits); ROS commands are saturated.
         let speed = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-            Ok((
-                index(path, name)?,
-                within(path, v, &lim::SHAFT_SPEED_RAD_S)?,
-            ))
+            let i = index(path, name)?;
+            within(path, v, &lim::SHAFT_SPEED_RAD_S)?;
+            let t = &vessel.thrusters[i];
+            let v = cl::shaft_speed(v, t.speed_min, t.speed_max).map_err(|m| err(path, m))?;
+            Ok((i, v))
+        };
+        // An azimuth angle within the thruster's range_deg, if it has one.
+        let azimuth = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
+            let i = index(path, name)?;
+            within(path, v, &lim::ANGLE_COMMAND_DEG)?;
+            if let Orientation::Azimuth {
+                range_rad: Some((lo, hi)),
+                ..
+            } = vessel.thrusters[i].orientation
+            {
+                cl::angle_deg(v, lo, hi, "the thruster's azimuth.range_deg in the vessel file")
+                    .map_err(|m| err(path, m))?;
+            }
+            Ok((i, v))
         };
         for (name, &v) in &parts.initial.thruster_speed {
             speed(&key(&format!("initial.thruster_speed.{name}")), name, v)?;
@@ -533,9 +550,7 @@ impl Scenario {
             speed(&key(&format!("commands.thruster_speed.{name}")), name, v)?;
         }
         for (name, &v) in &parts.commands.thruster_angle_deg {
-            let path = key(&format!("commands.thruster_angle_deg.{name}"));
-            index(&path, name)?;
-            within(&path, v, &lim::ANGLE_COMMAND_DEG)?;
+            azimuth(&key(&format!("commands.thruster_angle_deg.{name}")), name, v)?;
         }
         // A direct tau within the vessel's tau_max.
         let tau_max = vessel.tau_max;
@@ -572,12 +587,14 @@ impl Scenario {
                 )
             })
         };
-        // A deflection command beyond its fin's limit is saturated to it, as a ROS one.
+        // A deflection within its fin's max_angle_deg.
         let fin_angle = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-            Ok((
-                fin_index(path, name)?,
-                within(path, v, &lim::ANGLE_COMMAND_DEG)?,
-            ))
+            let i = fin_index(path, name)?;
+            within(path, v, &lim::ANGLE_COMMAND_DEG)?;
+            let max = vessel.fins[i].max_angle_rad;
+            cl::angle_deg(v, -max, max, "the fin's max_angle_deg in the vessel file")
+                .map_err(|m| err(path, m))?;
+            Ok((i, v))
         };
         for (name, &v) in &parts.commands.fin_angle_deg {
             fin_angle(&key(&format!("commands.fin_angle_deg.{name}")), name, v)?;
@@ -634,12 +651,6 @@ impl Scenario {
                     out.push((j, v.to_radians()));
                 }
                 Ok(out)
-            };
-            let azimuth = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-                Ok((
-                    index(path, name)?,
-                    within(path, v, &lim::ANGLE_COMMAND_DEG)?,
-                ))
             };
             e.thruster_angle_rad = angles("thruster_angle_deg", &ev.thruster_angle_deg, &azimuth)?;
             e.fin_angle_rad = angles("fin_angle_deg", &ev.fin_angle_deg, &fin_angle)?;

@@ -54,6 +54,9 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     };
     scenario.ros.validate(&scenario.origin, &scenario.text)?;
     let sim = &scenario.simulation;
+    let rate = scenario
+        .ros
+        .publish_rate(sim.rate_hz, &scenario.origin, &scenario.text)?;
     let settings = node_settings(sim, &scenario.ros, args);
     let plan = Plan::new(&settings)
         .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;
@@ -81,6 +84,7 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         scenario.timeline.len(),
         plan.describe()
     );
+    let summary = format!("{summary}\n  {}", rate.describe(sim.rate_hz));
     let sensors: Vec<String> = scenario
         .sensors
         .specs
@@ -146,6 +150,9 @@ pub fn is_fleet(path: &Path) -> bool {
 pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError> {
     let fleet = FleetScenario::from_file(path)?;
     fleet.ros.validate(&fleet.origin, &fleet.text)?;
+    let rate = fleet
+        .ros
+        .publish_rate(fleet.simulation.rate_hz, &fleet.origin, &fleet.text)?;
     let settings = node_settings(&fleet.simulation, &fleet.ros, args);
     let plan =
         Plan::new(&settings).map_err(|m| ConfigError::at(&fleet.origin, &fleet.text, "ros", m))?;
@@ -197,6 +204,7 @@ pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError
         fleet.environment_timeline.len(),
         plan.describe()
     );
+    let summary = format!("{summary}\n  {}", rate.describe(sim.rate_hz));
     let origin = fleet.origin.clone();
     let mut host = FleetHost::new(fleet)?;
     let refused = |m: String| ConfigError::new("--ros-args", None, "", m);

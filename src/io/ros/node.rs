@@ -116,6 +116,7 @@ pub fn run_world(
         qos: &qos,
         sub_qos: &sub_qos,
         publish_every: plan.publish_every,
+        publish_rate_hz: plan.publish_rate.hz,
     };
     let (mut outlets, mut inlets, mut kept) = (Vec::new(), Vec::new(), Vec::new());
     for (i, craft) in crafts.iter().enumerate() {

@@ -8,7 +8,9 @@ use ros2_client::ServiceMapping;
 
 use super::args::RosArgs;
 use super::topics::Names;
-use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
+use crate::config::ros::{
+    DiscoveryRange, FrameConvention, PublishRate, RosConfig, ServiceMappingChoice,
+};
 
 /// How the loop paces ticks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +61,8 @@ pub struct Plan {
     pub frames: FrameIds,
     pub mapping: ServiceMapping,
     pub publish_every: u64,
+    /// The state topics' rate (`publish_every` ticks), set or chosen.
+    pub publish_rate: PublishRate,
 }
 
 #[derive(Clone, Debug)]
@@ -161,21 +165,16 @@ impl Plan {
                 _ => ServiceMapping::Enhanced,
             },
         };
-        let ratio = s.rate_hz / s.ros.publish_rate_hz;
-        let publish_every = ratio.round() as u64;
-        if publish_every < 1 || (ratio - ratio.round()).abs() > 1e-9 {
-            return Err(format!(
-                "ros.publish_rate_hz = {} must divide simulation.rate_hz = {} (a whole number of ticks per publication)",
-                s.ros.publish_rate_hz, s.rate_hz
-            ));
-        }
+        let publish_rate = PublishRate::new(s.rate_hz, s.ros.publish_rate_hz)
+            .map_err(|m| format!("ros.publish_rate_hz: {m}"))?;
         Ok(Self {
             domain_id,
             localhost_only,
             names,
             frames,
             mapping,
-            publish_every,
+            publish_every: publish_rate.every,
+            publish_rate,
         })
     }
 

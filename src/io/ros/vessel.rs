@@ -175,6 +175,8 @@ pub struct EndpointSettings<'a> {
     pub qos: &'a QosProfile,
     pub sub_qos: &'a QosProfile,
     pub publish_every: u64,
+    /// The state topics' rate, Hz (`publish_every` ticks).
+    pub publish_rate_hz: f64,
 }
 
 /// The endpoints of craft `i` of `host`.
@@ -245,7 +247,7 @@ pub fn create(
             thrusters.clone(),
         ),
         s.ros.markers_rate_hz,
-        s.ros.publish_rate_hz,
+        s.publish_rate_hz,
         s.publish_every,
     )?;
     let (marker_feed, marker_thread) = match markers {

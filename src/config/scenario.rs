@@ -11,6 +11,8 @@
 //!   seed: 1                      # one seed for every random source
 //!   duration_s: 120              # optional
 //!   lockstep_timeout_s: 1.0
+//!   lockstep_start_timeout_s: 30 # wall seconds tick 0 waits for every controller's answer
+//!   lockstep_start_timeout_action: exit   # then: exit (non-zero) | continue (run on)
 //!   realtime_priority: 50        # optional: SCHED_FIFO for the tick thread (root/CAP_SYS_NICE)
 //! ros: {...}                     # config::ros::RosConfig
 //! vessel: otter                  # a catalogue name, a path (from this file's folder), or a mapping
@@ -85,6 +87,21 @@ pub enum IntegratorKind {
     Euler,
 }
 
+/// What a lockstep run does when no controller answered tick 0 in time.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum StartTimeoutAction {
+    /// Say so and exit non-zero (a controller that never came is an error).
+    #[default]
+    Exit,
+    /// Say so and run on: every tick then waits up to `lockstep_timeout_s` (counted as a
+    /// lockstep timeout when unanswered); a controller that comes later joins in.
+    Continue,
+}
+
+fn default_start_timeout() -> f64 {
+    30.0
+}
 fn default_rate() -> f64 {
     100.0
 }
@@ -118,6 +135,12 @@ pub struct SimulationConfig {
     pub duration_s: Option<f64>,
     #[serde(default = "one_f")]
     pub lockstep_timeout_s: f64,
+    /// Lockstep: how long (wall time) tick 0 waits for every controller's first answer.
+    #[serde(default = "default_start_timeout")]
+    pub lockstep_start_timeout_s: f64,
+    /// What then: exit non-zero, or run on, each tick waiting `lockstep_timeout_s`.
+    #[serde(default)]
+    pub lockstep_start_timeout_action: StartTimeoutAction,
     /// SCHED_FIFO priority (1-99) of the node's tick thread; needs root or CAP_SYS_NICE (a
     /// refusal is logged and shown in /diagnostics, and the node runs on at normal priority).
     #[serde(default)]
@@ -135,6 +158,8 @@ impl Default for SimulationConfig {
             seed: 1,
             duration_s: None,
             lockstep_timeout_s: 1.0,
+            lockstep_start_timeout_s: default_start_timeout(),
+            lockstep_start_timeout_action: StartTimeoutAction::Exit,
             realtime_priority: None,
         }
     }
@@ -1015,6 +1040,11 @@ pub(crate) fn check_simulation(
     within(
         "simulation.lockstep_timeout_s",
         sim.lockstep_timeout_s,
+        &lim::LOCKSTEP_TIMEOUT_S,
+    )?;
+    within(
+        "simulation.lockstep_start_timeout_s",
+        sim.lockstep_start_timeout_s,
         &lim::LOCKSTEP_TIMEOUT_S,
     )?;
     if let Some(p) = sim.realtime_priority {

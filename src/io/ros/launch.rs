@@ -34,6 +34,8 @@ fn node_settings(sim: &SimulationConfig, ros: &RosConfig, args: RosArgs) -> Node
         ScenarioMode::Paused => Mode::Paused,
         ScenarioMode::Lockstep => Mode::Lockstep {
             timeout: Duration::from_secs_f64(sim.lockstep_timeout_s),
+            start_timeout: Duration::from_secs_f64(sim.lockstep_start_timeout_s),
+            start_action: sim.lockstep_start_timeout_action,
         },
     };
     NodeSettings {

@@ -8,6 +8,7 @@ pub mod fleet_host;
 pub mod frames;
 pub mod host;
 pub mod launch;
+pub mod lockstep_wait;
 pub mod markers;
 pub mod messages;
 pub mod node;

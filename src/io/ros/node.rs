@@ -22,6 +22,7 @@ use ros2_client::{Context, NodeName, NodeOptions};
 
 use super::frames::Frames;
 use super::host::{SimHost, SingleHost, WorldHost};
+use super::lockstep_wait::Graph;
 use super::outbox::{OutMsg, Outbox, OutboxSender, SharedPubs};
 use super::parameters::{spawn_parameter_services, ParamTable, Parameters};
 use super::services::{spawn_craft_services, spawn_world_services, Control, Waker};
@@ -70,7 +71,8 @@ pub fn run_world(
     let dp = builder
         .build()
         .map_err(|e| format!("DDS participant on domain {}: {e:?}", plan.domain_id))?;
-    let ctx = Context::from_domain_participant(dp).map_err(|e| format!("ROS context: {e:?}"))?;
+    let ctx = Context::from_domain_participant(dp.clone())
+        .map_err(|e| format!("ROS context: {e:?}"))?;
     let node_name = NodeName::new(&plan.names.namespace, &plan.names.node_name)
         .map_err(|e| format!("node name: {e:?}"))?;
     let mut node = ctx
@@ -223,6 +225,13 @@ pub fn run_world(
         held: vec![Default::default(); n],
         faults: vec![None; n],
         overlaps_seen: Vec::new(),
+        graph: Some(Box::new(move || {
+            let (w, r) = (dp.discovered_writers(), dp.discovered_readers());
+            Graph::from_dds(
+                w.iter().map(|w| w.publication_topic_data.topic_name.as_str()),
+                r.iter().map(|r| r.subscription_topic_data.topic_name.as_str()),
+            )
+        })),
     };
     let result = std::thread::Builder::new()
         .name("sim-loop".into())

@@ -7,6 +7,7 @@ use std::time::Duration;
 use ros2_client::ServiceMapping;
 
 use super::args::RosArgs;
+use crate::config::scenario::StartTimeoutAction;
 use super::topics::Names;
 use crate::config::ros::{
     DiscoveryRange, FrameConvention, PublishRate, RosConfig, ServiceMappingChoice,
@@ -23,8 +24,12 @@ pub enum Mode {
     /// Starts paused; `~/step` advances, `~/pause false` resumes in real time.
     Paused,
     /// Publish tick k, wait (up to `timeout`) for a command stamped >= tick k, integrate.
+    /// Tick 0 is offered until every controller answered it, for up to `start_timeout`
+    /// (wall time); then `start_action`.
     Lockstep {
         timeout: Duration,
+        start_timeout: Duration,
+        start_action: StartTimeoutAction,
     },
 }
 

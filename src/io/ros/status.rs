@@ -2,7 +2,8 @@
 //! loop's status (mode, real-time factor, overruns, tick jitter, publish failures,
 //! faults) and each craft's (commands received, dropped and saturated by kind, command
 //! age, watchdog, lockstep timeouts, sensor drops; in a fleet also its nearest hull).
-//! A single craft's values are folded into the loop's status, as one status.
+//! A single craft's values are folded into the loop's status, as one status. While a
+//! lockstep tick has waited long, the loop's status warns with what it waits for.
 
 use super::commands::Inbox;
 use super::diagnostics::{array, Jitter, Report};
@@ -41,6 +42,8 @@ pub struct LoopView<'a> {
     pub realtime_priority: &'a str,
     /// A fleet's values of the whole: hull overlaps, the smallest clearance.
     pub fleet: Vec<(&'static str, String)>,
+    /// What a lockstep tick that has waited long waits for (tick_loop, lockstep_wait).
+    pub lockstep_waiting: Option<&'a str>,
 }
 
 /// What one craft adds: the values of its sensors' drops and its encounters, if any.
@@ -98,12 +101,18 @@ pub fn report(stats: &mut Stats, view: &LoopView<'_>, crafts: &[CraftView<'_>]) 
         if let Some(d) = &c.sensor_drops {
             values.push(("sensor_samples_dropped", d.clone()));
         }
+        if let Some(w) = view.lockstep_waiting {
+            values.push(("lockstep_waiting", w.to_string()));
+        }
         let report = Report {
             node: view.node,
             stamp: view.stamp,
             fault,
             values,
-            warn: watchdog_warning(c.inlets),
+            warn: view
+                .lockstep_waiting
+                .map(str::to_string)
+                .or_else(|| watchdog_warning(c.inlets)),
         };
         return report.to_msg();
     }
@@ -113,7 +122,11 @@ pub fn report(stats: &mut Stats, view: &LoopView<'_>, crafts: &[CraftView<'_>]) 
     values.extend(view.fleet.iter().cloned());
     let tripped = crafts.iter().filter(|c| c.inlets.watchdog.tripped).count();
     let overlapping = crafts.iter().filter(|c| c.overlapping).count();
+    if let Some(w) = view.lockstep_waiting {
+        values.push(("lockstep_waiting", w.to_string()));
+    }
     let warn = match (tripped, overlapping) {
+        _ if view.lockstep_waiting.is_some() => view.lockstep_waiting.map(str::to_string),
         (0, 0) => None,
         (t, 0) => Some(format!(
             "{t} vessel(s) without commands: thrust and tau zeroed"

@@ -12,6 +12,7 @@ use log::{error, info, warn};
 use ros2_client::ParameterValue;
 
 use super::diagnostics::Jitter;
+use super::lockstep_wait::{self, Graph, REPORT_AFTER, REPORT_EVERY};
 use super::host::{HeldCommands, WorldHost};
 use super::messages::Time;
 use super::outbox::{OutMsg, OutboxSender};
@@ -20,6 +21,7 @@ use super::plan::{Mode, NodeSettings, Plan};
 use super::services::Control;
 use super::status::{self, CraftView, LoopView, Stats};
 use super::vessel::VesselInlets;
+use crate::config::scenario::StartTimeoutAction;
 use crate::model::simulator::SimError;
 
 pub struct Loop {
@@ -44,6 +46,9 @@ pub struct Loop {
     pub faults: Vec<Option<SimError>>,
     /// Overlap onsets of each pair of hulls already logged.
     pub overlaps_seen: Vec<u64>,
+    /// What discovery shows of the other participants, for what a lockstep wait says
+    /// (None: not known).
+    pub graph: Option<Box<dyn Fn() -> Graph + Send>>,
 }
 
 /// The loop's fixed time base: step length and the stamp of tick 0.
@@ -72,7 +77,26 @@ struct Run {
     last_diag: (Instant, u64),
     last_published_stamp: i64,
     lockstep_started: bool,
+    /// The lockstep wait for the tick stamped `last_published_stamp`, if one is on.
+    wait: Option<Wait>,
+    /// When a long wait was last reported, and what it said (until answered).
+    last_report: Option<Instant>,
+    waiting: Option<String>,
 }
+
+/// A lockstep wait for the answers to one tick.
+#[derive(Clone, Copy)]
+struct Wait {
+    stamp: i64,
+    /// Wall instant the wait began (tick 0: its first offer).
+    since: Instant,
+    /// When the tick's `lockstep_timeout_s` runs out (tick 0: its next offer).
+    deadline: Instant,
+}
+
+/// The longest a lockstep wait blocks the loop: between slices it serves requests,
+/// /diagnostics and its report of the wait.
+const WAIT_SLICE: Duration = Duration::from_millis(250);
 
 /// What a lockstep wait came to.
 enum Answer {
@@ -82,6 +106,10 @@ enum Answer {
     Interrupted,
     /// Not every craft answered tick 0 yet: offer it again.
     NotStarted,
+    /// Still waiting (a slice passed): serve what came, then wait on.
+    Waiting,
+    /// No controller answered tick 0 within the start timeout: the run ends with this.
+    GiveUp(String),
 }
 
 /// Put the calling thread under SCHED_FIFO at `priority` (Linux: pid 0 is this thread).
@@ -164,7 +192,11 @@ impl Loop {
             last_diag: (Instant::now(), 0),
             last_published_stamp: tb.stamp(0).to_nanos(),
             lockstep_started: false,
+            wait: None,
+            last_report: None,
+            waiting: None,
         };
+        let mut gave_up = None;
 
         self.out.send(OutMsg::Static(tb.stamp(0)));
         self.publish_state(tb.stamp(0));
@@ -214,8 +246,18 @@ impl Loop {
                         stats.jitter.push(late.as_secs_f64() * 1e6);
                     }
                     Mode::AsFastAsPossible => {}
-                    Mode::Lockstep { timeout } => match self.wait_answers(&r, timeout) {
-                        Answer::Interrupted => continue,
+                    Mode::Lockstep {
+                        timeout,
+                        start_timeout,
+                        start_action,
+                    } => match self.wait_answers(&mut r, timeout, start_timeout, start_action) {
+                        Answer::Interrupted | Answer::Waiting => continue,
+                        Answer::GiveUp(why) => {
+                            // On /rosout too; the whole (with the fix) is the exit's message.
+                            error!("{}", why.lines().next().unwrap_or_default());
+                            gave_up = Some(why);
+                            break;
+                        }
                         Answer::NotStarted => {
                             // The run starts with its controllers: until each answered,
                             // tick 0 is offered again (same stamp, same state) to late joiners.
@@ -253,6 +295,9 @@ impl Loop {
             stats.overruns, p50, p99, max, self.out.failures.load(Ordering::Relaxed), lockstep_timeouts, watchdog_trips,
             stats.max_step_us, f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
         );
+        if let Some(why) = gave_up {
+            return Err(why);
+        }
         match stats.last_fault {
             Some(f) if self.settings.duration_s.is_some() => Err(f),
             _ => Ok(()),
@@ -260,18 +305,40 @@ impl Loop {
     }
 
     /// Wait until every lockstep craft answered the last published tick (a command stamped
-    /// at or after it), each up to `timeout` from now; a craft that does not answer in time
-    /// has a timeout counted (once the run has started) and the tick goes on without it.
-    fn wait_answers(&mut self, r: &Run, timeout: Duration) -> Answer {
-        let deadline = Instant::now() + timeout;
+    /// at or after it), each up to `timeout` from the tick's publication, in slices of at
+    /// most `WAIT_SLICE`; a craft that does not answer in time has a timeout counted (once
+    /// the run has started) and the tick goes on without it. Tick 0 is offered again until
+    /// every craft answered it, for up to `start_timeout`, then `start_action`. A wait
+    /// longer than `REPORT_AFTER` is reported (log and /diagnostics).
+    fn wait_answers(
+        &mut self,
+        r: &mut Run,
+        timeout: Duration,
+        start_timeout: Duration,
+        start_action: StartTimeoutAction,
+    ) -> Answer {
         let stamp = r.last_published_stamp;
+        let now = Instant::now();
+        let w = match r.wait {
+            Some(w) if w.stamp == stamp => w,
+            _ => {
+                let w = Wait {
+                    stamp,
+                    since: now,
+                    deadline: now + timeout,
+                };
+                r.wait = Some(w);
+                w
+            }
+        };
+        let slice_end = w.deadline.min(now + WAIT_SLICE);
         let mut all = true;
         for k in 0..self.vessels.len() {
             let v = &self.vessels[k];
             if !v.lockstep {
                 continue;
             }
-            let left = deadline.saturating_duration_since(Instant::now());
+            let left = slice_end.saturating_duration_since(Instant::now());
             if v.inbox.wait_answer(stamp, left) {
                 continue;
             }
@@ -286,11 +353,68 @@ impl Loop {
             all = false;
         }
         if all {
+            r.wait = None;
+            if r.waiting.take().is_some() {
+                info!(
+                    "lockstep: answered after {:.1} s; running",
+                    w.since.elapsed().as_secs_f64()
+                );
+                r.last_report = None;
+            }
             return Answer::Go;
         }
+        let now = Instant::now();
+        let waited = now - w.since;
+        if waited >= REPORT_AFTER && r.last_report.is_none_or(|t| now - t >= REPORT_EVERY) {
+            let text = self.describe_wait(stamp, waited);
+            for line in text.lines() {
+                warn!("{line}");
+            }
+            r.waiting = Some(text.replace('\n', " | "));
+            r.last_report = Some(now);
+        }
+        if !r.lockstep_started && waited >= start_timeout {
+            let who = self.unanswered(stamp);
+            match start_action {
+                StartTimeoutAction::Exit => {
+                    // What discovery shows now, with the fix, as the last word.
+                    return Answer::GiveUp(format!(
+                        "lockstep: no command answered tick 0 within simulation.lockstep_start_timeout_s = {} s (waiting for {who}); exiting (simulation.lockstep_start_timeout_action: exit).\n{}",
+                        start_timeout.as_secs_f64(),
+                        self.describe_wait(stamp, waited)
+                    ));
+                }
+                StartTimeoutAction::Continue => {
+                    warn!(
+                        "lockstep: no command answered tick 0 within simulation.lockstep_start_timeout_s = {} s (waiting for {who}); running on without it, each tick waiting up to {} s (simulation.lockstep_start_timeout_action: continue)",
+                        start_timeout.as_secs_f64(),
+                        timeout.as_secs_f64()
+                    );
+                    r.lockstep_started = true;
+                    self.count_timeouts(stamp, timeout);
+                    r.wait = None;
+                    return Answer::Go;
+                }
+            }
+        }
+        if now < w.deadline {
+            return Answer::Waiting;
+        }
         if !r.lockstep_started {
+            // Offered again at the next pass; the wait (since) goes on.
+            r.wait = Some(Wait {
+                deadline: now + timeout,
+                ..w
+            });
             return Answer::NotStarted;
         }
+        r.wait = None;
+        self.count_timeouts(stamp, timeout);
+        Answer::Go
+    }
+
+    /// Count a lockstep timeout for each craft that did not answer the tick `stamp`.
+    fn count_timeouts(&mut self, stamp: i64, timeout: Duration) {
         for v in self.vessels.iter_mut().filter(|v| v.lockstep) {
             if v.inbox.inbox.0.lock().unwrap().answered_ns < stamp {
                 v.lockstep_timeouts += 1;
@@ -302,7 +426,45 @@ impl Loop {
                 );
             }
         }
-        Answer::Go
+    }
+
+    /// The lockstep craft that have not answered the tick `stamp`, by name.
+    fn unanswered(&self, stamp: i64) -> String {
+        let names: Vec<String> = self
+            .vessels
+            .iter()
+            .filter(|v| v.lockstep && v.inbox.inbox.0.lock().unwrap().answered_ns < stamp)
+            .map(|v| {
+                if v.name.is_empty() {
+                    v.topics.stamped.iter().map(|(_, f)| f.clone()).collect::<Vec<_>>().join(" or ")
+                } else {
+                    v.name.clone()
+                }
+            })
+            .collect();
+        names.join(", ")
+    }
+
+    /// What the wait for the tick `stamp` is for, one line per craft still unanswered.
+    fn describe_wait(&self, stamp: i64, waited: Duration) -> String {
+        let graph = self.graph.as_ref().map(|g| g()).unwrap_or_default();
+        // The /clock time of the tick (lockstep's clock starts at 0).
+        let stamp_s = stamp as f64 * 1e-9;
+        self.vessels
+            .iter()
+            .filter(|v| v.lockstep && v.inbox.inbox.0.lock().unwrap().answered_ns < stamp)
+            .map(|v| {
+                lockstep_wait::describe(
+                    &v.who(),
+                    &v.topics,
+                    &graph,
+                    stamp_s,
+                    waited.as_secs_f64(),
+                    self.plan.domain_id,
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
     }
 
     /// One tick: newest commands (or zeros after the watchdog), one step, publish.
@@ -509,6 +671,7 @@ impl Loop {
             max_publish_us: f64::from_bits(self.max_publish_us.load(Ordering::Relaxed)),
             realtime_priority: &self.realtime,
             fleet: status::fleet_values(&*self.host),
+            lockstep_waiting: r.waiting.as_deref(),
         };
         let crafts: Vec<CraftView<'_>> = self
             .vessels

@@ -131,6 +131,8 @@ pub struct VesselInlets {
     pub watchdog: Watchdog,
     pub lockstep: bool,
     pub lockstep_timeouts: u64,
+    /// Its command and state topics, for what a lockstep wait says.
+    pub topics: super::lockstep_wait::CraftTopics,
     /// Ticks whose step failed for this craft.
     pub faults: u64,
     /// Sensor samples waiting out their latency.
@@ -261,6 +263,14 @@ pub fn create(
         node, runtime, names, s.sub_qos, &shared, &frames, host, i,
     )?;
 
+    let topics = super::lockstep_wait::CraftTopics::new(
+        names,
+        &thrusters
+            .iter()
+            .map(|t| (t.name.clone(), t.azimuth))
+            .collect::<Vec<_>>(),
+        &fins.iter().map(|f| f.name.clone()).collect::<Vec<_>>(),
+    );
     let messages = TickMessages::new(
         frames,
         plan.frames.clone(),
@@ -291,6 +301,7 @@ pub fn create(
             watchdog: Watchdog::new(s.ros.command_timeout_s),
             lockstep: plan.lockstep,
             lockstep_timeouts: 0,
+            topics,
             faults: 0,
             sensor_delay,
             markers: marker_feed,

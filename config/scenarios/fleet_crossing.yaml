@@ -59,7 +59,7 @@ vessels:
     initial:
       eta: {north_m: -100.0, east_m: -100.0, down_m: 10.0, yaw_deg: 45.0}
     commands:
-      thruster_speed: {propeller: 159.7}
+      thruster_speed: {propeller: 159.69762655748116}
 
 timeline:
   - at_s: 60                    # the AUV turns to port

@@ -9,7 +9,7 @@ vessel: remus100
 initial:
   eta: {down_m: 10.0}
 commands:
-  thruster_speed: {propeller: 159.7}
+  thruster_speed: {propeller: 159.69762655748116}
 timeline:
   - at_s: 30.0
     fin_angle_deg: {rudder: 10}

@@ -18,7 +18,7 @@ initial:
   eta: {down_m: 10.0}
   nu: {u_mps: 2.4}
 commands:
-  thruster_speed: {propeller: 159.7}   # rad/s = 1525 rpm: about 2.5 m/s
+  thruster_speed: {propeller: 159.69762655748116}   # rad/s = 1525 rpm: about 2.5 m/s
 environment:
   current:
     speed_mps: 0.2

@@ -3,13 +3,15 @@
 //! counted by kind and dropped here, before anything reaches the model; a valid command
 //! beyond the vessel's limits (direct tau beyond `tau_max`, a shaft speed outside
 //! [speed_min, speed_max], a fin deflection beyond `max_angle_deg`) is saturated to the
-//! limit and counted. Receive times are simulation time, so the watchdog behaves the same
+//! limit and counted; the first of each kind (shaft speed, fin deflection) is also logged
+//! with the likely unit mistake, if any (rpm for rad/s, degrees for radians). Receive times are simulation time, so the watchdog behaves the same
 //! in every mode and a lockstep run stays deterministic.
 
 use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
 
+use crate::config::command_limits;
 use crate::model::simulator::Commands;
 use crate::model::Vector6;
 
@@ -53,6 +55,9 @@ pub struct CommandLimits {
     pub speed_range: Vec<(f64, f64)>,
     /// Per fin (vessel file order): |deflection| <= max, rad.
     pub fin_max_rad: Vec<f64>,
+    /// The thrusters' and fins' names (vessel file order), for what the log says.
+    pub thruster_names: Vec<String>,
+    pub fin_names: Vec<String>,
 }
 
 impl CommandLimits {
@@ -62,7 +67,47 @@ impl CommandLimits {
             tau_max: Vector6::repeat(f64::INFINITY),
             speed_range: vec![(f64::NEG_INFINITY, f64::INFINITY); n_thrusters],
             fin_max_rad: vec![f64::INFINITY; n_fins],
+            thruster_names: Vec::new(),
+            fin_names: Vec::new(),
         }
+    }
+
+    /// What the first shaft speed and the first fin deflection of `c` beyond the limits
+    /// are, with the likely unit mistake (config::command_limits), for the log.
+    pub fn beyond(&self, c: &Commands) -> [Option<String>; 2] {
+        let name = |names: &[String], what: &str, i: usize| {
+            names
+                .get(i)
+                .map(|n| format!("{what}/{n}"))
+                .unwrap_or_else(|| format!("{what}[{i}]"))
+        };
+        let speed = c
+            .thruster_speed
+            .iter()
+            .zip(&self.speed_range)
+            .position(|(s, (lo, hi))| s < lo || s > hi)
+            .map(|i| {
+                let (v, (lo, hi)) = (c.thruster_speed[i], self.speed_range[i]);
+                format!(
+                    "{}: a ROS shaft-speed command of {v} rad/s is beyond the thruster's range {lo:.1} to {hi:.1} rad/s: saturated to it (counted on /diagnostics as commands_saturated_thruster_speed; said once){}",
+                    name(&self.thruster_names, "thrusters", i),
+                    command_limits::rpm_hint(v, lo, hi).unwrap_or_default()
+                )
+            });
+        let fin = c
+            .fin_angle_rad
+            .iter()
+            .zip(&self.fin_max_rad)
+            .position(|(a, m)| a.abs() > *m)
+            .map(|i| {
+                let (v, m) = (c.fin_angle_rad[i], self.fin_max_rad[i]);
+                format!(
+                    "{}: a ROS deflection command of {v} rad is beyond the fin's limit of {m:.4} rad: saturated to it (counted on /diagnostics as commands_saturated_fin_angle; said once){}",
+                    name(&self.fin_names, "fins", i),
+                    command_limits::degrees_hint(v, m).unwrap_or_default()
+                )
+            });
+        [speed, fin]
     }
 
     /// Clamp `c` into the limits; which kinds had to be clamped: (tau, speed, fin).
@@ -121,6 +166,8 @@ pub struct Inbox {
     pub limits: CommandLimits,
     /// A service or parameter request waits for the loop (wakes a lockstep wait).
     pub control_pending: bool,
+    /// A saturated shaft speed and fin deflection have been logged (once each).
+    pub said_beyond: [bool; 2],
 }
 
 impl Inbox {
@@ -178,6 +225,7 @@ impl Shared {
                     counts: CommandCounts::default(),
                     limits: CommandLimits::unlimited(n_thrusters, n_fins),
                     control_pending: false,
+                    said_beyond: [false; 2],
                 }),
                 Condvar::new(),
             )),
@@ -201,6 +249,15 @@ impl Shared {
             return;
         }
         f(&mut g);
+        if g.said_beyond != [true; 2] {
+            let said = g.said_beyond;
+            for (k, line) in g.limits.beyond(&g.commands).into_iter().enumerate() {
+                if let Some(line) = line.filter(|_| !said[k]) {
+                    log::warn!("{line}");
+                    g.said_beyond[k] = true;
+                }
+            }
+        }
         let g_ref = &mut *g;
         let (tau, speed, fin) = g_ref.limits.saturate(&mut g_ref.commands);
         g.counts.saturated_tau += u64::from(tau);
@@ -304,12 +361,40 @@ mod tests {
     }
 
     #[test]
+    fn what_is_beyond_the_limits_is_named_with_the_unit_hint() {
+        let limits = CommandLimits {
+            tau_max: Vector6::repeat(1.0),
+            speed_range: vec![(-101.7, 103.9)],
+            fin_max_rad: vec![15f64.to_radians()],
+            thruster_names: vec!["port".into()],
+            fin_names: vec!["rudder".into()],
+        };
+        let mut c = Commands {
+            tau_body: Vector6::zeros(),
+            thruster_speed: vec![1500.0],
+            thruster_angle_rad: vec![0.0],
+            fin_angle_rad: vec![10.0],
+        };
+        let [speed, fin] = limits.beyond(&c);
+        let (speed, fin) = (speed.unwrap(), fin.unwrap());
+        assert!(speed.starts_with("thrusters/port: a ROS shaft-speed command of 1500 rad/s is beyond the thruster's range -101.7 to 103.9 rad/s: saturated"), "{speed}");
+        assert!(speed.contains("rpm given where rad/s is expected?"), "{speed}");
+        assert!(fin.starts_with("fins/rudder: a ROS deflection command of 10 rad"), "{fin}");
+        assert!(fin.contains("degrees given where radians are expected? (10 deg = 0.1745 rad"), "{fin}");
+        c.thruster_speed[0] = 103.9;
+        c.fin_angle_rad[0] = -0.2;
+        assert_eq!(limits.beyond(&c), [None, None]);
+    }
+
+    #[test]
     fn commands_beyond_the_limits_are_saturated_and_counted() {
         let s = Shared::new(1, 1);
         s.set_limits(CommandLimits {
             tau_max: Vector6::new(100.0, 100.0, 100.0, 10.0, 10.0, 10.0),
             speed_range: vec![(-50.0, 60.0)],
             fin_max_rad: vec![0.25],
+            thruster_names: vec!["main".into()],
+            fin_names: vec!["rudder".into()],
         });
         s.offer(Ok(()), None, |c| {
             c.commands.tau_body = Vector6::new(1e308, -250.0, 5.0, 0.0, 0.0, -1e9)

@@ -300,6 +300,8 @@ pub fn command_limits(sim: &Simulator, tau_max: crate::model::Vector6) -> Comman
             .map(|t| (t.speed_min, t.speed_max))
             .collect(),
         fin_max_rad: sim.fins().iter().map(|f| f.max_angle_rad).collect(),
+        thruster_names: sim.thrusters().iter().map(|t| t.name.clone()).collect(),
+        fin_names: sim.fins().iter().map(|f| f.name.clone()).collect(),
     }
 }
 

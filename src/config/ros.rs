@@ -109,7 +109,10 @@ impl RosConfig {
                 ),
             ));
         }
-        if let Some(r) = self.publish_rate_hz.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        if let Some(r) = self
+            .publish_rate_hz
+            .filter(|r| !(r.is_finite() && *r > 0.0))
+        {
             return Err(err("publish_rate_hz", format!("must be > 0 Hz, got {r}")));
         }
         if !(self.markers_rate_hz.is_finite() && self.markers_rate_hz >= 0.0) {
@@ -193,7 +196,9 @@ impl PublishRate {
             .map(|k| sim_rate_hz / k)
             .collect();
         near.dedup();
-        let auto = Self::new(sim_rate_hz, None).map(|r| r.hz).unwrap_or(sim_rate_hz);
+        let auto = Self::new(sim_rate_hz, None)
+            .map(|r| r.hz)
+            .unwrap_or(sim_rate_hz);
         let list: Vec<String> = near.iter().map(|r| format!("{} Hz", hz(*r))).collect();
         format!(
             "the nearest rates that do are {}; or leave ros.publish_rate_hz out to publish at {} Hz",
@@ -240,7 +245,12 @@ impl RosConfig {
     ) -> Result<PublishRate, ConfigError> {
         let rate = PublishRate::new(sim_rate_hz, self.publish_rate_hz).map_err(|m| {
             let at = match super::error::locate_line(text, "simulation.rate_hz") {
-                Some(l) if text.lines().nth(l - 1).is_some_and(|t| t.contains("rate_hz")) => {
+                Some(l)
+                    if text
+                        .lines()
+                        .nth(l - 1)
+                        .is_some_and(|t| t.contains("rate_hz")) =>
+                {
                     format!(" (line {l})")
                 }
                 _ => " (the default)".to_string(),
@@ -307,11 +317,24 @@ mod tests {
         let e = PublishRate::new(20.0, Some(50.0)).unwrap_err();
         assert!(e.contains("the nearest rates that do are 20 Hz;"), "{e}");
         let text = "simulation:\n  rate_hz: 20\nros:\n  publish_rate_hz: 15\n";
-        let cfg = RosConfig { publish_rate_hz: Some(15.0), ..Default::default() };
+        let cfg = RosConfig {
+            publish_rate_hz: Some(15.0),
+            ..Default::default()
+        };
         let e = cfg.publish_rate(20.0, "s.yaml", text).unwrap_err();
-        assert_eq!((e.line, e.key_path.as_str()), (Some(4), "ros.publish_rate_hz"));
-        assert!(e.message.starts_with("15 Hz does not divide simulation.rate_hz = 20 Hz (line 2) (the state"), "{e}");
-        let e = cfg.publish_rate(20.0, "s.yaml", "ros:\n  publish_rate_hz: 15\n").unwrap_err();
+        assert_eq!(
+            (e.line, e.key_path.as_str()),
+            (Some(4), "ros.publish_rate_hz")
+        );
+        assert!(
+            e.message.starts_with(
+                "15 Hz does not divide simulation.rate_hz = 20 Hz (line 2) (the state"
+            ),
+            "{e}"
+        );
+        let e = cfg
+            .publish_rate(20.0, "s.yaml", "ros:\n  publish_rate_hz: 15\n")
+            .unwrap_err();
         assert!(e.message.contains("= 20 Hz (the default) ("), "{e}");
     }
 

@@ -42,10 +42,10 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
+use super::command_limits as cl;
 use super::environment::{
     build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
 };
-use super::command_limits as cl;
 use super::error::{join_path, parse_value, parse_yaml};
 use super::limits::{self as lim, Range};
 use super::rao_files::load_vessel_raos;
@@ -563,8 +563,13 @@ impl Scenario {
                 ..
             } = vessel.thrusters[i].orientation
             {
-                cl::angle_deg(v, lo, hi, "the thruster's azimuth.range_deg in the vessel file")
-                    .map_err(|m| err(path, m))?;
+                cl::angle_deg(
+                    v,
+                    lo,
+                    hi,
+                    "the thruster's azimuth.range_deg in the vessel file",
+                )
+                .map_err(|m| err(path, m))?;
             }
             Ok((i, v))
         };
@@ -575,7 +580,11 @@ impl Scenario {
             speed(&key(&format!("commands.thruster_speed.{name}")), name, v)?;
         }
         for (name, &v) in &parts.commands.thruster_angle_deg {
-            azimuth(&key(&format!("commands.thruster_angle_deg.{name}")), name, v)?;
+            azimuth(
+                &key(&format!("commands.thruster_angle_deg.{name}")),
+                name,
+                v,
+            )?;
         }
         // A direct tau within the vessel's tau_max.
         let tau_max = vessel.tau_max;

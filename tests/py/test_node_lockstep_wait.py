@@ -4,6 +4,7 @@ controller's topics in the root namespace) and the remap that fixes it, in the l
 /diagnostics; at simulation.lockstep_start_timeout_s it exits non-zero with that message
 (or, with lockstep_start_timeout_action: continue, runs on without the controller)."""
 
+import re
 import time
 
 import ros_types as rt
@@ -43,7 +44,8 @@ def test_a_controller_in_the_wrong_namespace_is_named_and_the_start_timeout_exit
     assert rc != 0, log
     assert 4.0 <= wall < 15.0, (wall, log)
     # The first report, after a second: the topics it waits on.
-    report = next(l for l in log.splitlines() if "has waited" in l)
+    report = next(l for l in log.splitlines() if l.startswith("[WARN") and "has waited" in l)
+    assert re.search(r"has waited 1\.\d s \(wall\)", report), report
     assert "for a command stamped >= 0.000 s on /otter/cmd_wrench_stamped, /otter/thrusters/cmd" in report, report
     # The exit: the start timeout, what discovery shows and the remap.
     end = log[log.index("vessel-sim: lockstep: no command answered tick 0"):]

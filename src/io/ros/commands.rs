@@ -378,9 +378,18 @@ mod tests {
         let [speed, fin] = limits.beyond(&c);
         let (speed, fin) = (speed.unwrap(), fin.unwrap());
         assert!(speed.starts_with("thrusters/port: a ROS shaft-speed command of 1500 rad/s is beyond the thruster's range -101.7 to 103.9 rad/s: saturated"), "{speed}");
-        assert!(speed.contains("rpm given where rad/s is expected?"), "{speed}");
-        assert!(fin.starts_with("fins/rudder: a ROS deflection command of 10 rad"), "{fin}");
-        assert!(fin.contains("degrees given where radians are expected? (10 deg = 0.1745 rad"), "{fin}");
+        assert!(
+            speed.contains("rpm given where rad/s is expected?"),
+            "{speed}"
+        );
+        assert!(
+            fin.starts_with("fins/rudder: a ROS deflection command of 10 rad"),
+            "{fin}"
+        );
+        assert!(
+            fin.contains("degrees given where radians are expected? (10 deg = 0.1745 rad"),
+            "{fin}"
+        );
         c.thruster_speed[0] = 103.9;
         c.fin_angle_rad[0] = -0.2;
         assert_eq!(limits.beyond(&c), [None, None]);

@@ -36,7 +36,10 @@ impl CraftTopics {
             let full = names.resolve(&rel);
             (rel, full)
         };
-        let mut stamped = vec![pair("cmd_wrench_stamped".into()), pair("thrusters/cmd".into())];
+        let mut stamped = vec![
+            pair("cmd_wrench_stamped".into()),
+            pair("thrusters/cmd".into()),
+        ];
         if !fins.is_empty() {
             stamped.push(pair("fins/cmd".into()));
         }
@@ -148,7 +151,11 @@ pub fn describe(
         .map(|(_, f)| f.clone())
         .collect();
     let mut other_ns: Vec<(String, String)> = Vec::new();
-    let commands = c.stamped.iter().chain(&c.unstamped).map(|t| (t, &g.writers));
+    let commands = c
+        .stamped
+        .iter()
+        .chain(&c.unstamped)
+        .map(|t| (t, &g.writers));
     for ((rel, full), list) in commands.chain([(&c.state, &g.readers)]) {
         for t in Graph::elsewhere(list, rel, full) {
             let ns = namespace_of(&t, rel);
@@ -230,9 +237,15 @@ mod tests {
             ["rt/odom", "rt/clock"].into_iter(),
         );
         let s = describe("", &otter(), &g, 0.0, 1.0, 7);
-        assert!(s.contains("on /otter/cmd_wrench_stamped, /otter/thrusters/cmd"), "{s}");
+        assert!(
+            s.contains("on /otter/cmd_wrench_stamped, /otter/thrusters/cmd"),
+            "{s}"
+        );
         assert!(s.contains("nothing publishes on them"), "{s}");
-        assert!(s.contains("/cmd_wrench_stamped (namespace /), /odom (namespace /)"), "{s}");
+        assert!(
+            s.contains("/cmd_wrench_stamped (namespace /), /odom (namespace /)"),
+            "{s}"
+        );
         assert!(s.contains("`--ros-args -r __ns:=/otter`"), "{s}");
         assert!(s.contains("subscribers on /clock (1)"), "{s}");
         assert!(!s.contains("ROS_DOMAIN_ID"), "{s}");
@@ -241,9 +254,18 @@ mod tests {
     #[test]
     fn nobody_at_all_asks_for_the_controller_and_the_domain() {
         let s = describe("alpha: ", &otter(), &Graph::default(), 0.5, 12.0, 7);
-        assert!(s.starts_with("lockstep: alpha: tick at t = 0.500 s has waited 12.0 s"), "{s}");
-        assert!(s.contains("nothing subscribes to /clock or /otter/odom"), "{s}");
-        assert!(s.contains("is the controller running, on the same ROS_DOMAIN_ID (7)"), "{s}");
+        assert!(
+            s.starts_with("lockstep: alpha: tick at t = 0.500 s has waited 12.0 s"),
+            "{s}"
+        );
+        assert!(
+            s.contains("nothing subscribes to /clock or /otter/odom"),
+            "{s}"
+        );
+        assert!(
+            s.contains("is the controller running, on the same ROS_DOMAIN_ID (7)"),
+            "{s}"
+        );
     }
 
     #[test]
@@ -253,14 +275,20 @@ mod tests {
             readers: vec!["/otter/odom".into()],
         };
         let s = describe("", &otter(), &g, 0.0, 1.0, 0);
-        assert!(s.contains("only on /otter/thrusters/port/cmd (unstamped)"), "{s}");
+        assert!(
+            s.contains("only on /otter/thrusters/port/cmd (unstamped)"),
+            "{s}"
+        );
         assert!(s.contains("an unstamped command answers no tick"), "{s}");
         let g = Graph {
             writers: vec!["/otter/cmd_wrench_stamped".into()],
             readers: vec!["/otter/odom".into()],
         };
         let s = describe("", &otter(), &g, 0.0, 1.0, 0);
-        assert!(s.contains("publishers on /otter/cmd_wrench_stamped (1), but no command stamped"), "{s}");
+        assert!(
+            s.contains("publishers on /otter/cmd_wrench_stamped (1), but no command stamped"),
+            "{s}"
+        );
         assert!(!s.contains("__ns"), "{s}");
     }
 }

@@ -71,8 +71,8 @@ pub fn run_world(
     let dp = builder
         .build()
         .map_err(|e| format!("DDS participant on domain {}: {e:?}", plan.domain_id))?;
-    let ctx = Context::from_domain_participant(dp.clone())
-        .map_err(|e| format!("ROS context: {e:?}"))?;
+    let ctx =
+        Context::from_domain_participant(dp.clone()).map_err(|e| format!("ROS context: {e:?}"))?;
     let node_name = NodeName::new(&plan.names.namespace, &plan.names.node_name)
         .map_err(|e| format!("node name: {e:?}"))?;
     let mut node = ctx
@@ -228,8 +228,10 @@ pub fn run_world(
         graph: Some(Box::new(move || {
             let (w, r) = (dp.discovered_writers(), dp.discovered_readers());
             Graph::from_dds(
-                w.iter().map(|w| w.publication_topic_data.topic_name.as_str()),
-                r.iter().map(|r| r.subscription_topic_data.topic_name.as_str()),
+                w.iter()
+                    .map(|w| w.publication_topic_data.topic_name.as_str()),
+                r.iter()
+                    .map(|r| r.subscription_topic_data.topic_name.as_str()),
             )
         })),
     };

@@ -7,11 +7,11 @@ use std::time::Duration;
 use ros2_client::ServiceMapping;
 
 use super::args::RosArgs;
-use crate::config::scenario::StartTimeoutAction;
 use super::topics::Names;
 use crate::config::ros::{
     DiscoveryRange, FrameConvention, PublishRate, RosConfig, ServiceMappingChoice,
 };
+use crate::config::scenario::StartTimeoutAction;
 
 /// How the loop paces ticks.
 #[derive(Clone, Copy, Debug, PartialEq)]

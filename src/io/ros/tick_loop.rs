@@ -12,8 +12,8 @@ use log::{error, info, warn};
 use ros2_client::ParameterValue;
 
 use super::diagnostics::Jitter;
-use super::lockstep_wait::{self, Graph, REPORT_AFTER, REPORT_EVERY};
 use super::host::{HeldCommands, WorldHost};
+use super::lockstep_wait::{self, Graph, REPORT_AFTER, REPORT_EVERY};
 use super::messages::Time;
 use super::outbox::{OutMsg, OutboxSender};
 use super::parameters::Parameters;
@@ -436,7 +436,12 @@ impl Loop {
             .filter(|v| v.lockstep && v.inbox.inbox.0.lock().unwrap().answered_ns < stamp)
             .map(|v| {
                 if v.name.is_empty() {
-                    v.topics.stamped.iter().map(|(_, f)| f.clone()).collect::<Vec<_>>().join(" or ")
+                    v.topics
+                        .stamped
+                        .iter()
+                        .map(|(_, f)| f.clone())
+                        .collect::<Vec<_>>()
+                        .join(" or ")
                 } else {
                     v.name.clone()
                 }

@@ -11,6 +11,8 @@
 //!   seed: 1                      # one seed for every random source
 //!   duration_s: 120              # optional
 //!   lockstep_timeout_s: 1.0
+//!   lockstep_start_timeout_s: 30 # wall seconds tick 0 waits for every controller's answer
+//!   lockstep_start_timeout_action: exit   # then: exit (non-zero) | continue (run on)
 //!   realtime_priority: 50        # optional: SCHED_FIFO for the tick thread (root/CAP_SYS_NICE)
 //! ros: {...}                     # config::ros::RosConfig
 //! vessel: otter                  # a catalogue name, a path (from this file's folder), or a mapping
@@ -40,6 +42,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
+use super::command_limits as cl;
 use super::environment::{
     build_environment_with_current_load, CurrentConfig, EnvironmentConfig, WavesConfig, WindConfig,
 };
@@ -58,6 +61,7 @@ use crate::model::environment::{Environment, HullLoads};
 use crate::model::integrator::Method;
 use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, Simulator, State, ThrusterState};
+use crate::model::thrusters::Orientation;
 use crate::model::Vector6;
 
 /// The embedded default scenario: the Otter (see config/scenarios/default.yaml).
@@ -83,6 +87,21 @@ pub enum IntegratorKind {
     Euler,
 }
 
+/// What a lockstep run does when no controller answered tick 0 in time.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum StartTimeoutAction {
+    /// Say so and exit non-zero (a controller that never came is an error).
+    #[default]
+    Exit,
+    /// Say so and run on: every tick then waits up to `lockstep_timeout_s` (counted as a
+    /// lockstep timeout when unanswered); a controller that comes later joins in.
+    Continue,
+}
+
+fn default_start_timeout() -> f64 {
+    30.0
+}
 fn default_rate() -> f64 {
     100.0
 }
@@ -116,6 +135,12 @@ pub struct SimulationConfig {
     pub duration_s: Option<f64>,
     #[serde(default = "one_f")]
     pub lockstep_timeout_s: f64,
+    /// Lockstep: how long (wall time) tick 0 waits for every controller's first answer.
+    #[serde(default = "default_start_timeout")]
+    pub lockstep_start_timeout_s: f64,
+    /// What then: exit non-zero, or run on, each tick waiting `lockstep_timeout_s`.
+    #[serde(default)]
+    pub lockstep_start_timeout_action: StartTimeoutAction,
     /// SCHED_FIFO priority (1-99) of the node's tick thread; needs root or CAP_SYS_NICE (a
     /// refusal is logged and shown in /diagnostics, and the node runs on at normal priority).
     #[serde(default)]
@@ -133,6 +158,8 @@ impl Default for SimulationConfig {
             seed: 1,
             duration_s: None,
             lockstep_timeout_s: 1.0,
+            lockstep_start_timeout_s: default_start_timeout(),
+            lockstep_start_timeout_action: StartTimeoutAction::Exit,
             realtime_priority: None,
         }
     }
@@ -518,13 +545,33 @@ impl Scenario {
                 "expected |pitch| < 90 deg (zyx Euler angles)".into(),
             ));
         }
-        // A shaft speed command beyond its thruster's range is saturated to it (as a ROS
-        // command is), but must be a shaft speed at all.
+        // A command a file gives is within the vessel's limits, or refused with the limit
+        // and the likely unit mistake (config::command_limits); ROS commands are saturated.
         let speed = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-            Ok((
-                index(path, name)?,
-                within(path, v, &lim::SHAFT_SPEED_RAD_S)?,
-            ))
+            let i = index(path, name)?;
+            within(path, v, &lim::SHAFT_SPEED_RAD_S)?;
+            let t = &vessel.thrusters[i];
+            let v = cl::shaft_speed(v, t.speed_min, t.speed_max).map_err(|m| err(path, m))?;
+            Ok((i, v))
+        };
+        // An azimuth angle within the thruster's range_deg, if it has one.
+        let azimuth = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
+            let i = index(path, name)?;
+            within(path, v, &lim::ANGLE_COMMAND_DEG)?;
+            if let Orientation::Azimuth {
+                range_rad: Some((lo, hi)),
+                ..
+            } = vessel.thrusters[i].orientation
+            {
+                cl::angle_deg(
+                    v,
+                    lo,
+                    hi,
+                    "the thruster's azimuth.range_deg in the vessel file",
+                )
+                .map_err(|m| err(path, m))?;
+            }
+            Ok((i, v))
         };
         for (name, &v) in &parts.initial.thruster_speed {
             speed(&key(&format!("initial.thruster_speed.{name}")), name, v)?;
@@ -533,9 +580,11 @@ impl Scenario {
             speed(&key(&format!("commands.thruster_speed.{name}")), name, v)?;
         }
         for (name, &v) in &parts.commands.thruster_angle_deg {
-            let path = key(&format!("commands.thruster_angle_deg.{name}"));
-            index(&path, name)?;
-            within(&path, v, &lim::ANGLE_COMMAND_DEG)?;
+            azimuth(
+                &key(&format!("commands.thruster_angle_deg.{name}")),
+                name,
+                v,
+            )?;
         }
         // A direct tau within the vessel's tau_max.
         let tau_max = vessel.tau_max;
@@ -572,12 +621,14 @@ impl Scenario {
                 )
             })
         };
-        // A deflection command beyond its fin's limit is saturated to it, as a ROS one.
+        // A deflection within its fin's max_angle_deg.
         let fin_angle = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-            Ok((
-                fin_index(path, name)?,
-                within(path, v, &lim::ANGLE_COMMAND_DEG)?,
-            ))
+            let i = fin_index(path, name)?;
+            within(path, v, &lim::ANGLE_COMMAND_DEG)?;
+            let max = vessel.fins[i].max_angle_rad;
+            cl::angle_deg(v, -max, max, "the fin's max_angle_deg in the vessel file")
+                .map_err(|m| err(path, m))?;
+            Ok((i, v))
         };
         for (name, &v) in &parts.commands.fin_angle_deg {
             fin_angle(&key(&format!("commands.fin_angle_deg.{name}")), name, v)?;
@@ -634,12 +685,6 @@ impl Scenario {
                     out.push((j, v.to_radians()));
                 }
                 Ok(out)
-            };
-            let azimuth = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
-                Ok((
-                    index(path, name)?,
-                    within(path, v, &lim::ANGLE_COMMAND_DEG)?,
-                ))
             };
             e.thruster_angle_rad = angles("thruster_angle_deg", &ev.thruster_angle_deg, &azimuth)?;
             e.fin_angle_rad = angles("fin_angle_deg", &ev.fin_angle_deg, &fin_angle)?;
@@ -1004,6 +1049,11 @@ pub(crate) fn check_simulation(
     within(
         "simulation.lockstep_timeout_s",
         sim.lockstep_timeout_s,
+        &lim::LOCKSTEP_TIMEOUT_S,
+    )?;
+    within(
+        "simulation.lockstep_start_timeout_s",
+        sim.lockstep_start_timeout_s,
         &lim::LOCKSTEP_TIMEOUT_S,
     )?;
     if let Some(p) = sim.realtime_priority {

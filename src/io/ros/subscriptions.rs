@@ -20,6 +20,134 @@ fn array_stamp(m: &Float64MultiArray) -> Option<i64> {
         .and_then(|d| parse_label_stamp(&d.label))
 }
 
+/// What a decoded command sample does: its verdict, the stamp it answers (lockstep) and the
+/// change it makes to the inbox if the verdict is `Ok` (`Shared::offer` takes all three).
+pub type Handled = (
+    commands::Verdict,
+    Option<i64>,
+    Box<dyn FnOnce(&mut Inbox) + Send>,
+);
+
+/// A craft's command inputs: its thruster count, which of them (vessel file order) take
+/// an azimuth angle, and its fin count.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommandLayout {
+    pub n_thrusters: usize,
+    pub azimuth: Vec<usize>,
+    pub n_fins: usize,
+}
+
+/// The handler of each command topic, as the node's subscriptions call them: pure
+/// functions of the decoded sample (so they are fuzzed as they run).
+pub mod handle {
+    use super::*;
+
+    /// `cmd_wrench`: tau in the ROS frame convention, turned into BODY (FRD).
+    pub fn wrench(frames: &Frames, m: &Wrench) -> Handled {
+        let tau = frames.tau_in(&m.force, &m.torque);
+        (
+            commands::finite(tau.as_slice()),
+            None,
+            Box::new(move |c| c.commands.tau_body = tau),
+        )
+    }
+
+    /// `cmd_wrench_stamped`: as `cmd_wrench`, answering the tick of its stamp.
+    pub fn wrench_stamped(frames: &Frames, m: &WrenchStamped) -> Handled {
+        let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
+        (
+            commands::finite(tau.as_slice()),
+            Some(m.header.stamp.to_nanos()),
+            Box::new(move |c| c.commands.tau_body = tau),
+        )
+    }
+
+    /// `thrusters/cmd`: n speeds, optionally followed by one angle per azimuth thruster
+    /// (file order).
+    pub fn thruster_array(
+        frames: &Frames,
+        layout: &CommandLayout,
+        m: Float64MultiArray,
+    ) -> Handled {
+        let n = layout.n_thrusters;
+        let valid = commands::array(&m.data, &[n, n + layout.azimuth.len()]);
+        let stamp = array_stamp(&m);
+        let data = m.data;
+        let az = layout.azimuth.clone();
+        let frames = *frames;
+        (
+            valid,
+            stamp,
+            Box::new(move |c| {
+                c.commands.thruster_speed.copy_from_slice(&data[..n]);
+                c.speed_set.iter_mut().for_each(|s| *s = true);
+                for (j, &i) in az.iter().enumerate() {
+                    if let Some(a) = data.get(n + j) {
+                        c.commands.thruster_angle_rad[i] = frames.azimuth_in(*a);
+                        c.angle_set[i] = true;
+                    }
+                }
+            }),
+        )
+    }
+
+    /// `thrusters/<name>/cmd`: thruster `i`'s shaft speed.
+    pub fn thruster_speed(i: usize, m: &Float64) -> Handled {
+        let v = m.data;
+        (
+            commands::finite(&[v]),
+            None,
+            Box::new(move |c| {
+                c.commands.thruster_speed[i] = v;
+                c.speed_set[i] = true;
+            }),
+        )
+    }
+
+    /// `thrusters/<name>/angle`: azimuth thruster `i`'s angle about body z.
+    pub fn thruster_angle(frames: &Frames, i: usize, m: &Float64) -> Handled {
+        let v = frames.azimuth_in(m.data);
+        (
+            commands::finite(&[v]),
+            None,
+            Box::new(move |c| {
+                c.commands.thruster_angle_rad[i] = v;
+                c.angle_set[i] = true;
+            }),
+        )
+    }
+
+    /// `fins/cmd`: every fin's deflection, rad, positive as the vessel file's
+    /// lift_direction says (the same in ENU/FLU and NED/FRD: a deflection is the fin's own
+    /// coordinate, not a frame's).
+    pub fn fin_array(layout: &CommandLayout, m: Float64MultiArray) -> Handled {
+        let valid = commands::array(&m.data, &[layout.n_fins]);
+        let stamp = array_stamp(&m);
+        let data = m.data;
+        (
+            valid,
+            stamp,
+            Box::new(move |c| {
+                c.commands.fin_angle_rad.copy_from_slice(&data);
+                c.fin_set.iter_mut().for_each(|s| *s = true);
+            }),
+        )
+    }
+
+    /// `fins/<name>/cmd`: fin `i`'s deflection, rad.
+    pub fn fin_angle(i: usize, m: &Float64) -> Handled {
+        let v = m.data;
+        (
+            commands::finite(&[v]),
+            None,
+            Box::new(move |c| {
+                c.commands.fin_angle_rad[i] = v;
+                c.fin_set[i] = true;
+            }),
+        )
+    }
+}
+
 /// The craft's command topics, each feeding `shared` from a task of its own.
 #[allow(clippy::too_many_arguments)]
 pub fn subscribe_commands(
@@ -35,13 +163,16 @@ pub fn subscribe_commands(
     let frames = *frames;
     let thrusters = host.thrusters(i);
     let fins = host.fins(i);
-    let n = thrusters.len();
-    let azimuth_idx: Vec<usize> = thrusters
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| t.azimuth)
-        .map(|(i, _)| i)
-        .collect();
+    let layout = CommandLayout {
+        n_thrusters: thrusters.len(),
+        azimuth: thrusters
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.azimuth)
+            .map(|(i, _)| i)
+            .collect(),
+        n_fins: fins.len(),
+    };
     macro_rules! subscribe {
         ($ty:ty, $name:expr, |$m:ident| $body:expr) => {{
             let t = node
@@ -61,11 +192,7 @@ pub fn subscribe_commands(
                 while let Some(r) = stream.next().await {
                     match r {
                         Ok(($m, _info)) => {
-                            let (valid, stamp, apply): (
-                                commands::Verdict,
-                                Option<i64>,
-                                Box<dyn FnOnce(&mut Inbox) + Send>,
-                            ) = $body;
+                            let (valid, stamp, apply): Handled = $body;
                             shared.offer(valid, stamp, apply);
                         }
                         // Undecodable samples are dropped commands too.
@@ -75,98 +202,31 @@ pub fn subscribe_commands(
             });
         }};
     }
-    subscribe!(Wrench, "cmd_wrench", |m| {
-        let tau = frames.tau_in(&m.force, &m.torque);
-        (
-            commands::finite(tau.as_slice()),
-            None,
-            Box::new(move |c| c.commands.tau_body = tau),
-        )
-    });
+    subscribe!(Wrench, "cmd_wrench", |m| handle::wrench(&frames, &m));
     subscribe!(WrenchStamped, "cmd_wrench_stamped", |m| {
-        let tau = frames.tau_in(&m.wrench.force, &m.wrench.torque);
-        (
-            commands::finite(tau.as_slice()),
-            Some(m.header.stamp.to_nanos()),
-            Box::new(move |c| c.commands.tau_body = tau),
-        )
+        handle::wrench_stamped(&frames, &m)
     });
-    let az_for_array = azimuth_idx.clone();
+    let array_layout = layout.clone();
     subscribe!(Float64MultiArray, "thrusters/cmd", |m| {
-        // n speeds, optionally followed by one angle per azimuth thruster (file order).
-        let valid = commands::array(&m.data, &[n, n + az_for_array.len()]);
-        let stamp = array_stamp(&m);
-        let data = m.data;
-        let az = az_for_array.clone();
-        (
-            valid,
-            stamp,
-            Box::new(move |c| {
-                c.commands.thruster_speed.copy_from_slice(&data[..n]);
-                c.speed_set.iter_mut().for_each(|s| *s = true);
-                for (j, &i) in az.iter().enumerate() {
-                    if let Some(a) = data.get(n + j) {
-                        c.commands.thruster_angle_rad[i] = frames.azimuth_in(*a);
-                        c.angle_set[i] = true;
-                    }
-                }
-            }),
-        )
+        handle::thruster_array(&frames, &array_layout, m)
     });
     for (i, t) in thrusters.iter().enumerate() {
         subscribe!(Float64, format!("thrusters/{}/cmd", t.name), |m| {
-            let v = m.data;
-            (
-                commands::finite(&[v]),
-                None,
-                Box::new(move |c| {
-                    c.commands.thruster_speed[i] = v;
-                    c.speed_set[i] = true;
-                }),
-            )
+            handle::thruster_speed(i, &m)
         });
         if t.azimuth {
             subscribe!(Float64, format!("thrusters/{}/angle", t.name), |m| {
-                let v = frames.azimuth_in(m.data);
-                (
-                    commands::finite(&[v]),
-                    None,
-                    Box::new(move |c| {
-                        c.commands.thruster_angle_rad[i] = v;
-                        c.angle_set[i] = true;
-                    }),
-                )
+                handle::thruster_angle(&frames, i, &m)
             });
         }
     }
-
-    // Fins: deflections in rad, positive as the vessel file's lift_direction says (the same
-    // in ENU/FLU and NED/FRD: a deflection is the fin's own coordinate, not a frame's).
-    let n_fins = fins.len();
+    let fin_layout = layout.clone();
     subscribe!(Float64MultiArray, "fins/cmd", |m| {
-        let valid = commands::array(&m.data, &[n_fins]);
-        let stamp = array_stamp(&m);
-        let data = m.data;
-        (
-            valid,
-            stamp,
-            Box::new(move |c| {
-                c.commands.fin_angle_rad.copy_from_slice(&data);
-                c.fin_set.iter_mut().for_each(|s| *s = true);
-            }),
-        )
+        handle::fin_array(&fin_layout, m)
     });
     for (i, f) in fins.iter().enumerate() {
         subscribe!(Float64, format!("fins/{}/cmd", f.name), |m| {
-            let v = m.data;
-            (
-                commands::finite(&[v]),
-                None,
-                Box::new(move |c| {
-                    c.commands.fin_angle_rad[i] = v;
-                    c.fin_set[i] = true;
-                }),
-            )
+            handle::fin_angle(i, &m)
         });
     }
     Ok(())

@@ -5,6 +5,7 @@
 #   nice -n 19 bash fuzz/run.sh 1800 10000000 [TARGET...]   # the long runs
 #   bash fuzz/run.sh --build-only        # build every target, run none
 #   FUZZ_CODEGEN_UNITS=16 bash fuzz/run.sh 12   # a quicker build, slower fuzzing (the smoke run)
+#   FUZZ_TIMEOUT_S=5 bash fuzz/run.sh 60   # one input taking longer is a failure (default 10 s)
 # Prints one line per target: executions, seconds, crashes; exits non-zero on a crash (the
 # input is kept in fuzz/artifacts/TARGET/). New corpus entries go to target/fuzz-corpus/.
 set -euo pipefail
@@ -12,6 +13,9 @@ repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
 seconds="${1:?usage: fuzz/run.sh SECONDS [RUNS] [TARGET...]}"
 runs="${2:--1}"
+# Per input: the slowest seed (a fleet of three in a spread sea, built and stepped) takes
+# well under a second; an input running 10 s is a hang, reported like a crash.
+timeout_s="${FUZZ_TIMEOUT_S:-10}"
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(command_cdr wamit_reader mss_json_reader vessel_yaml scenario_yaml)
@@ -36,7 +40,7 @@ for t in "${targets[@]}"; do
   log="$repo/target/fuzz-corpus/$t.log"
   started="$(mktemp)"
   set +e
-  "$bin/$t" "$corpus" "fuzz/seeds/$t" -max_total_time="$seconds" -runs="$runs" \
+  "$bin/$t" "$corpus" "fuzz/seeds/$t" -max_total_time="$seconds" -runs="$runs" -timeout="$timeout_s" \
     -print_final_stats=1 -artifact_prefix="fuzz/artifacts/$t/" -rss_limit_mb=2048 >"$log" 2>&1
   rc=$?
   set -e

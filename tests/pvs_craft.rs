@@ -246,16 +246,40 @@ fn compare(name: &str, case: &str) -> Agreement {
     }
 }
 
+/// The bounds of a case (steady, path), a few times what the deterministic runs reach:
+/// - calm water, and the semisub in a current (its linear model takes the current in the
+///   horizontal plane like ours): steady values within 1e-4 (reached: <= 2.1e-5, the
+///   semisub's surge), positions within 2e-4 of the path (reached: 4.1e-5 REMUS, 4.7e-5
+///   torpedo, 7.0e-5 semisub; the rest is PVS's Euler at 5 ms against RK4 at 10 ms and
+///   the actuators' first-order lags discretised each its own way);
+/// - the AUVs in a current, 1e-3 and 5e-3 (reached: 4.2e-4 and 2.7e-3): PVS turns the
+///   current into BODY by the heading alone, so with the propeller torque's roll phi its
+///   water has no BODY-z component where ours has about v_c sin(phi): the craft's depth
+///   drifts apart by about that times t (0.75 m in 120 s straight ahead; README, Vessels).
+///   A difference of models, not of implementation, so its bound is what it makes.
+fn bounds(name: &str, case: &str) -> (f64, f64) {
+    if case.ends_with("_current") && name != "semisub" {
+        (1e-3, 5e-3)
+    } else {
+        (1e-4, 2e-4)
+    }
+}
+
 fn check(name: &str, case: &str) -> Agreement {
     let a = compare(name, case);
+    let (steady, path) = bounds(name, case);
+    println!(
+        "{name} {case}: reached steady {:.2e} (bound {steady:e}), path {:.2e} (bound {path:e})",
+        a.steady, a.path
+    );
     assert!(
-        a.steady < 0.01,
-        "{name} {case}: steady values differ by {:e}",
+        a.steady < steady,
+        "{name} {case}: steady values differ by {:e} (bound {steady:e})",
         a.steady
     );
     assert!(
-        a.path < 0.02,
-        "{name} {case}: positions differ by {:e} of the path",
+        a.path < path,
+        "{name} {case}: positions differ by {:e} of the path (bound {path:e})",
         a.path
     );
     a

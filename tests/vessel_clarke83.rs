@@ -1,7 +1,9 @@
 //! A ship from its main dimensions (Clarke, Gedling and Hine 1983) against Fossen's PVS
 //! `clarke83` and `shipClarke83` for two ships (tests/data/clarke83_pvs.json, made by running
 //! PVS unmodified): the model's M and N(U), the vessel file `vessel-sim vessel clarke83`
-//! writes (loaded as any vessel file) in surge, sway and yaw, and its rudder.
+//! writes (loaded as any vessel file) in surge, sway and yaw, and its rudder; that file's
+//! propeller, sized by the generator for U, driving the simulated craft to U (its own
+//! sizing, run: a self-consistency check).
 
 mod dynamics_support;
 
@@ -11,6 +13,8 @@ use dynamics_support::mat3;
 use vessel_sim::config::scenario::Scenario;
 use vessel_sim::config::sensors::SensorConfig;
 use vessel_sim::config::vessel::VesselConfig;
+use vessel_sim::model::environment::Environment;
+use vessel_sim::model::simulator::{Commands, Simulator, State};
 use vessel_sim::model::vessel::clarke83::{clarke83, yaw_radius_of_gyration_m, MainDimensions};
 use vessel_sim::model::{Matrix3, Vector6};
 
@@ -127,6 +131,47 @@ fn clarke83_vessel_file_equals_pvs_in_surge_sway_yaw() {
         let thrust = th.thrust_n(n_design);
         let drag = v.damping.linear[(0, 0)] * u;
         assert!((thrust - drag).abs() < 1e-9 * drag, "{thrust} vs {drag}");
+        // That restates the generator's sizing; the craft must also get there: the file in
+        // the simulator from rest, the propeller at its design speed, the rudder amidships,
+        // for 25 surge time constants M_11 / N_11 (what is left of the approach: e^-25 = 1.4e-11;
+        // reached 1.5e-11).
+        let tau_surge = v.m[(0, 0)] / v.damping.linear[(0, 0)];
+        let h = 0.1;
+        let mut sim = Simulator::new(
+            v.clone(),
+            loaded.thrusters.clone(),
+            Environment::calm(),
+            State::at_rest(),
+            h,
+        )
+        .with_fins(loaded.fins.clone());
+        let straight = Commands {
+            thruster_speed: vec![n_design],
+            thruster_angle_rad: vec![0.0],
+            fin_angle_rad: vec![0.0],
+            ..Default::default()
+        };
+        let steps = (25.0 * tau_surge / h).ceil() as usize;
+        for _ in 0..steps {
+            sim.step(&straight).unwrap();
+        }
+        let st = sim.state();
+        let e = (st.nu[0] - u).abs() / u;
+        println!(
+            "L = {} m: straight run of {:.0} s (surge time constant {tau_surge:.1} s): \
+             u {:.9} m/s for U = {u}, relative {e:.2e}; v {:.1e}, r {:.1e}",
+            d.length_m,
+            steps as f64 * h,
+            st.nu[0],
+            st.nu[1],
+            st.nu[5]
+        );
+        assert!(e < 1e-10, "L = {}: u {} vs U = {u}", d.length_m, st.nu[0]);
+        assert!(
+            st.nu[1].abs() < 1e-9 && st.nu[5].abs() < 1e-9,
+            "{:?}",
+            st.nu
+        );
 
         // Its sensor suite: a scenario on the file builds it (rates, noise, the dual-antenna
         // baseline all validated), every sensor inside the hull's plan and above the water,

@@ -1,7 +1,8 @@
 //! The WAM-V from VRX's published parameters (config/vessels/wamv.yaml): its restoring is VRX's
-//! buoyancy law linearised at VRX's equilibrium, its top speed at full thrust is VRX's design
-//! speed (VRX sized the thrust limit from it), and a thrust couple turns it at the rate VRX's
-//! yaw damping allows.
+//! buoyancy law linearised at VRX's equilibrium (independent: the law is evaluated here), its
+//! top speed at full thrust is VRX's design speed and a thrust couple turns it at the rate
+//! VRX's yaw damping allows (self-consistency: VRX sized the thrust limit from that speed,
+//! so these check the simulated force balance with the file's damping).
 
 use vessel_sim::config::vessel::VesselConfig;
 use vessel_sim::model::environment::Environment;
@@ -111,13 +112,30 @@ fn wamv_full_thrust_reaches_vrx_design_speed_and_a_couple_turns_it() {
         }
         sim.state().nu
     };
-    // VRX: max_thrust_cmd = (X_u + X_uu v_max) v_max / 2 with v_max = 7.71667 m/s.
+    // VRX: max_thrust_cmd = (X_u + X_uu v_max) v_max / 2 with v_max = 7.71667 m/s, and
+    // the file's thrust limit is that number: a self-consistency check, not an independent
+    // top speed. What it does catch is the simulated surge balance: 2 T_max against the
+    // file's X_u u + X_uu u |u| (without the quadratic term the craft would make 91.8 m/s,
+    // with X_uu doubled 5.5 m/s). 60 s is hundreds of surge time constants at v_max; the
+    // limit is written with 15 digits, so u meets 7.71667 to round-off (8e-14 reached).
     let nu = run(max, max);
-    assert!((nu[0] - 7.71667).abs() < 1e-6 * 7.71667, "u = {}", nu[0]);
+    let e = (nu[0] - 7.71667).abs() / 7.71667;
+    println!(
+        "full thrust: u = {:.12} m/s, relative to 7.71667 {e:.1e}",
+        nu[0]
+    );
+    assert!(e < 1e-12, "u = {}", nu[0]);
     assert!(nu[5].abs() < 1e-12 && nu[1].abs() < 1e-12);
-    // Left ahead, right astern, 100 N each at y = -+1.027135 m: N = 2 y T, r = N / N_r.
+    // Left ahead, right astern, 100 N each at y = -+1.027135 m: N = 2 y T, r = N / N_r
+    // (N_r = 400 N m s, VRX's; the couple's yaw rate from the file's own numbers too;
+    // 1.2e-14 reached).
     let nu = run(100.0, -100.0);
     let r = 2.0 * 1.027135 * 100.0 / 400.0;
-    assert!((nu[5] - r).abs() < 1e-6 * r, "r = {} vs {r}", nu[5]);
+    let e = (nu[5] - r).abs() / r;
+    println!(
+        "thrust couple: r = {:.12} rad/s vs {r}, relative {e:.1e}",
+        nu[5]
+    );
+    assert!(e < 1e-13, "r = {} vs {r}", nu[5]);
     assert!(nu[0].abs() < 1e-9, "{nu:?}");
 }

@@ -258,7 +258,7 @@ fn magnetometer_components_follow_inclination_and_declination() {
 fn position(t: f64) -> Vector3 {
     Vector3::new(
         2.0 * t + 0.9 * t * t,
-        -1.0 * t + 0.3 * t * t * t,
+        -t + 0.3 * t * t * t,
         0.2 * (2.0 * t).sin(),
     )
 }

@@ -119,3 +119,84 @@ fn consistent_otter_reaches_mss_steady_speed_and_rests_when_stopped() {
         }
     }
 }
+
+/// Runs a catalogue Otter (optionally with C_A entries neglected, 0-based) for 40 s at
+/// h = 0.01 s from u = 2.98 m/s, r = 0.5 deg/s, propellers from rest to 100 rad/s, and
+/// returns [u, v, r] every 0.5 s.
+fn disturbed_run(name: &str, neglect_c_a: &[(usize, usize)]) -> Vec<[f64; 3]> {
+    let loaded = VesselConfig::from_catalogue(name).unwrap().unwrap();
+    let mut vessel = loaded.vessel;
+    if !neglect_c_a.is_empty() {
+        vessel.neglect_c_a_terms(neglect_c_a);
+    }
+    let nu0 = Vector6::new(2.98, 0.0, 0.0, 0.0, 0.0, 0.5_f64.to_radians());
+    let mut sim = Simulator::new(
+        vessel,
+        loaded.thrusters,
+        Environment::calm(),
+        State::new(Vector6::zeros(), nu0),
+        0.01,
+    );
+    let c = Commands {
+        thruster_speed: vec![100.0, 100.0],
+        ..Default::default()
+    };
+    let mut out = vec![[nu0[0], nu0[1], nu0[5]]];
+    for _ in 0..80 {
+        for _ in 0..50 {
+            sim.step(&c).unwrap();
+        }
+        let nu = sim.state().nu;
+        out.push([nu[0], nu[1], nu[5]]);
+    }
+    out
+}
+
+/// Equal thrust, a small yaw disturbance: PVS's Otter is directionally unstable (the
+/// ideal-fluid Munk moment -(Y_vdot - X_udot) u v outweighs its yaw damping) and settles
+/// in a 15 deg/s turn; PVS's own run of it, RK4 at h = 0.01 s, with and without the Munk
+/// moment (the C_A lines its otter.py leaves commented out), is
+/// tests/data/reference/fossen/traj_otter_yaw_disturbed_pvs.csv. `otter` must follow both
+/// runs; `otter_consistent`, which neglects the Munk moment, must hold a straight course.
+#[test]
+fn disturbed_otter_turns_as_pvs_and_consistent_otter_holds_course() {
+    let pvs = read_csv(&reference_dir().join("fossen/traj_otter_yaw_disturbed_pvs.csv"));
+    assert_eq!(pvs.rows.len(), 81);
+    let last = pvs.rows.last().unwrap();
+    // PVS's forward Euler at 0.02 s lands in the same turn: the model's, not the integrator's.
+    assert!(last[pvs.col("r_rk4")] > 0.26);
+    assert!((last[pvs.col("r_euler")] - last[pvs.col("r_rk4")]).abs() < 1e-6);
+    // Our shaft speed follows its first-order lag exactly within a step, PVS's through RK4:
+    // they differ by at most 1.6e-7 (in u, while the propellers spin up).
+    const TOL: f64 = 1e-6;
+    let munk_yaw = [(5, 0), (5, 1)];
+    let mut worst = 0.0_f64;
+    for (run, cols) in [
+        (disturbed_run("otter", &[]), ["u_rk4", "v_rk4", "r_rk4"]),
+        (
+            disturbed_run("otter", &munk_yaw),
+            ["u_rk4_no_munk", "v_rk4_no_munk", "r_rk4_no_munk"],
+        ),
+    ] {
+        for (row, ours) in pvs.rows.iter().zip(&run) {
+            for (k, col) in cols.iter().enumerate() {
+                let expect = row[pvs.col(col)];
+                worst = worst.max((ours[k] - expect).abs());
+                assert!(
+                    (ours[k] - expect).abs() < TOL,
+                    "t = {} s: {col} {} vs PVS {expect}",
+                    row[0],
+                    ours[k]
+                );
+            }
+        }
+    }
+    println!("otter vs PVS: largest difference {worst:e}");
+    let consistent = disturbed_run("otter_consistent", &[]);
+    let end = consistent.last().unwrap();
+    println!("otter_consistent after 40 s: u, v, r = {end:?}");
+    assert!(
+        end[1].abs() < 1e-12 && end[2].abs() < 1e-12,
+        "otter_consistent keeps turning: {end:?}"
+    );
+}

@@ -1,6 +1,8 @@
 # Calm water, Fossen's Otter USV (PVS parameters) under way, both propellers at
 # 100 rad/s, a turn to port at 20 s and back at 60 s.
 # No wind, waves or current: the turn is the thrusters' alone (tests/batch_cli.rs).
+# PVS's Otter is course-unstable at this speed (its Munk moment in yaw): it stays in a
+# 15 deg/s turn after 60 s; `vessel: otter_consistent` comes back to a straight course.
 simulation:
   rate_hz: 100
   substeps: 1

@@ -1,6 +1,6 @@
-# The Otter USV of otter.yaml (Fossen's PVS otter() defaults) with ONE change: the 25 kg
-# payload is part of the hydrostatic balance (its mass is already in the displacement
-# V = 80/1025 m^3 and in M_RB), so PVS's separate payload-weight term is left out.
+# The Otter USV of otter.yaml (Fossen's PVS otter() defaults) with TWO changes.
+# 1. The 25 kg payload is part of the hydrostatic balance (its mass is already in the
+# displacement V = 80/1025 m^3 and in M_RB), so PVS's separate payload-weight term is left out.
 # Why: PVS adds that weight in BODY on top of the linear G eta, whose restoring force
 # stays along the body z axis; once the hull trims (2.3 deg by the bow) the weight's
 # body-x component, W_p sin(theta) = 9.6 N, pushes the Otter ahead with nothing to
@@ -8,6 +8,15 @@
 # faster (2.982 m/s) than thrust = drag gives. Here a free craft stays at rest, drifts
 # exactly with a current, and makes 2 k n^2 / X_u = 2.857 m/s at n = 100 rad/s, the
 # steady speed of MSS's otter.m, which treats the payload as a shifted equilibrium.
+# 2. The Munk moment in yaw is neglected (added_mass.neglect_coriolis), the option PVS's
+# and MSS's otter code offer as commented-out lines. Why: the ideal-fluid yaw moment
+# -(Y_vdot - X_udot) u v = -77 u v N m has nothing to balance it in this model (no N_v; yaw
+# damping N_r from a 1 s time constant), so with it the straight course is unstable above
+# about 1.1 m/s (PVS's otter: n = 61 rad/s; at 100 rad/s an eigenvalue of +1.8 1/s): with equal
+# thrust a 0.5 deg/s disturbance grows into a steady 13.6 deg/s turn within 5 s, a 60/100
+# rad/s split turns it hardly faster (15.0 deg/s), and it keeps turning once the thrust is
+# equal again. Without it the Otter holds a straight course at every speed and turns at
+# 10.0 deg/s with that split.
 name: otter_consistent
 description: >
   Otter USV, 55 kg hull with a 25 kg payload at [0.05, 0, -0.35] m, two fixed propellers
@@ -37,6 +46,8 @@ rigid_body:
 added_mass:
   # -[X_udot, Y_vdot, Z_wdot, K_pdot, M_qdot, N_rdot] = [0.1 m_hull, 1.5 m_hull, 1.0 m_hull,
   # 0.2 Ig_xx, 0.8 Ig_yy, 1.7 Ig_zz] ("best practice" values in PVS), kg and kg m^2.
+  # C_A(6,1), C_A(6,2) (and C_A(1,6), C_A(2,6)): the Munk moment in yaw, see the top.
+  neglect_coriolis: [[6, 1], [6, 2]]
   diagonal: [5.5, 82.5, 55.0, 3.3357839218750005, 17.213359375, 25.673569335937497]
 
 damping:

@@ -1,8 +1,9 @@
 """The Otter autopilot figures of docs/testing.md over real DDS, both catalogue Otters: the control law
 of examples/otter_autopilot (cyclonedds as its transport) against the simulator in lockstep
 (deterministic: one seed, one trajectory) in a moderate sea (JONSWAP Hs 1.25 m) with 8 m/s
-wind and a 0.4 m/s current. `otter_consistent` holds the heading to 1.17 deg RMS; PVS's
-`otter`, whose double-counted payload weight pushes it ahead as it trims, to 1.38 deg."""
+wind and a 0.4 m/s current. `otter_consistent` holds the heading to 0.49 deg RMS; PVS's
+`otter`, whose double-counted payload weight pushes it ahead as it trims and whose Munk moment
+in yaw makes its straight course unstable, to 1.38 deg."""
 
 import math
 
@@ -14,7 +15,7 @@ from loop_support import otter_autopilot_loop
 HEADING_DEG, SPEED_MPS = 60.0, 1.5
 SETTLED_S = 45.0  # the 60 degree turn is over after ~15 s; the integrator settles by 45 s
 # RMS heading error after settling, deg: (reached when written, bound).
-EXPECTED = {"otter_consistent": (1.166, 1.3), "otter": (1.381, 1.6)}
+EXPECTED = {"otter_consistent": (0.486, 1.3), "otter": (1.381, 1.6)}
 
 
 def _rms_heading_error(sim, vessel):

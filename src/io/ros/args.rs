@@ -1,6 +1,7 @@
 //! ROS 2 command-line arguments after `--ros-args`, as rcl reads them:
 //! `-r/--remap [node:]from:=to` (incl. `__ns`, `__node`/`__name`), `-p/--param name:=value`,
-//! `--params-file FILE`, `--log-level LEVEL`, `--enclave/-e X` (accepted, unused),
+//! `--params-file FILE`, `--log-level [name:=]LEVEL` (debug, info, warn, error, fatal, unset,
+//! any case), `--enclave/-e X` (accepted, unused),
 //! `--` or a new `--ros-args` ends/continues the block.
 
 use std::path::{Path, PathBuf};
@@ -17,7 +18,25 @@ pub struct RosArgs {
     /// Parameter overrides in command-line order (`--params-file` entries expanded in place
     /// once the node name is known, see `resolve_params`).
     pub params: Vec<ParamSource>,
+    /// `--log-level LEVEL`: the default level, lowercase (one of `LOG_LEVELS`).
     pub log_level: Option<String>,
+    /// `--log-level name:=LEVEL`: one logger's level (name as rcl writes it, `a.b`), in order.
+    pub logger_levels: Vec<(String, String)>,
+}
+
+/// The severities rcl reads after `--log-level` (any case; `unset`: the default).
+pub const LOG_LEVELS: &[&str] = &["debug", "info", "warn", "error", "fatal", "unset"];
+
+/// A `--log-level` severity, lowercase, or the reason it is none.
+fn log_level(text: &str, whole: &str) -> Result<String, String> {
+    let lower = text.to_ascii_lowercase();
+    if LOG_LEVELS.contains(&lower.as_str()) {
+        Ok(lower)
+    } else {
+        Err(format!(
+            "--ros-args --log-level '{whole}': unknown level '{text}'; expected debug, info, warn, error or fatal (any case), or name:=level for one logger"
+        ))
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -100,7 +119,19 @@ pub fn parse(args: &[String]) -> Result<(RosArgs, Vec<String>), String> {
                 let v = take(&mut i, a)?;
                 out.params.push(ParamSource::File(PathBuf::from(v)));
             }
-            "--log-level" => out.log_level = Some(take(&mut i, a)?),
+            "--log-level" => {
+                let v = take(&mut i, a)?;
+                match split_assign(&v) {
+                    Some((name, level)) if !name.is_empty() => {
+                        let level = log_level(level, &v)?;
+                        out.logger_levels.push((name.to_string(), level));
+                    }
+                    Some(_) => {
+                        return Err(format!("--ros-args --log-level '{v}': empty logger name"))
+                    }
+                    None => out.log_level = Some(log_level(&v, &v)?),
+                }
+            }
             "-e" | "--enclave" => {
                 take(&mut i, a)?;
             }
@@ -296,6 +327,26 @@ mod tests {
         assert!(parse(&s(&["--ros-args", "-p"]))
             .unwrap_err()
             .contains("needs a value"));
+    }
+
+    #[test]
+    fn log_levels_as_rcl_reads_them() {
+        let (a, _) = parse(&s(&[
+            "--ros-args",
+            "--log-level",
+            "WARN",
+            "--log-level",
+            "rustdds:=Debug",
+        ]))
+        .unwrap();
+        assert_eq!(a.log_level.as_deref(), Some("warn"));
+        assert_eq!(a.logger_levels, vec![("rustdds".into(), "debug".into())]);
+        for bad in ["verbose", "x:=loud", ":=info", "warning"] {
+            let e = parse(&s(&["--ros-args", "--log-level", bad])).unwrap_err();
+            assert!(e.contains(bad), "{e}");
+        }
+        let e = parse(&s(&["--ros-args", "--log-level", "verbose"])).unwrap_err();
+        assert!(e.contains("debug, info, warn, error or fatal"), "{e}");
     }
 
     #[test]

@@ -73,6 +73,45 @@ pub struct BatchArgs {
 pub const USAGE: &str =
     "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv|FILE.npy|FILE.mcap] [--format csv|npy|mcap] [--every N]";
 
+/// What `vessel-sim batch --help` prints.
+pub fn help() -> String {
+    format!(
+        "vessel-sim batch: run a scenario headless, as fast as the CPU allows, and write its table \
+(CSV or .npy) or a rosbag2 MCAP bag of what the node would publish.
+
+{USAGE}
+
+Arguments:
+  SCENARIO.yaml|default    a scenario file (one vessel or a fleet), or `default`: the embedded default scenario
+
+Options:
+  --duration SECONDS       simulated time (default: the scenario's simulation.duration_s)
+  --out FILE               where to write (default: standard output); its extension names the format:
+                           .csv, .npy or .mcap (another extension is refused unless --format is given)
+  --format csv|npy|mcap    the format, whatever --out's extension (default: by the extension, else CSV)
+  --every N                write every N-th physics step of the table (default 1; the first and last
+                           rows always); not for MCAP, which is at the node's publish rate
+  -h, --help               print this help
+
+A fleet scenario writes FILE.<vessel>.csv per vessel and FILE.encounters.csv (--out required; no MCAP).
+The columns are listed in the batch docs (docs/batch.md).
+
+Exit codes: 0 written; 2 bad arguments, a bad scenario, or the run failed (the reason on stderr).
+"
+    )
+}
+
+/// The metavariable of option `name`, for a message about its missing value.
+fn value_of(name: &str) -> &'static str {
+    match name {
+        "--duration" => "SECONDS",
+        "--out" => "FILE",
+        "--format" => "csv|npy|mcap",
+        "--every" => "N",
+        _ => "",
+    }
+}
+
 impl BatchArgs {
     /// Parse the arguments after `batch` (a leading `batch` is skipped).
     pub fn parse(args: &[String]) -> Result<BatchArgs, String> {
@@ -80,17 +119,14 @@ impl BatchArgs {
         if it.peek().map(|s| s.as_str()) == Some("batch") {
             it.next();
         }
-        let mut scenario = None;
+        let mut scenario: Option<String> = None;
         let mut duration_s = None;
         let mut out = None;
         let mut every = 1usize;
         let mut format = None;
         while let Some(a) = it.next() {
-            let mut value = |name: &str| {
-                it.next()
-                    .cloned()
-                    .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
-            };
+            let mut value =
+                |name: &str| crate::io::cli::value("batch", name, value_of(name), &mut it);
             match a.as_str() {
                 "--duration" => {
                     let v = value("--duration")?;
@@ -117,17 +153,34 @@ impl BatchArgs {
                     })?);
                 }
                 "-h" | "--help" => return Err(USAGE.to_string()),
-                s if s.starts_with("--") => return Err(format!("unknown option `{s}`\n{USAGE}")),
+                s if s.starts_with('-') && s.len() > 1 => {
+                    let help = help();
+                    let known = crate::io::cli::options_in(&help);
+                    return Err(crate::io::cli::unexpected("batch", s, &known));
+                }
                 s => {
-                    if scenario.is_some() {
-                        return Err(format!("unexpected argument `{s}`\n{USAGE}"));
+                    if let Some(first) = &scenario {
+                        return Err(crate::io::cli::extra_positional(
+                            "batch", s, "SCENARIO", first,
+                        ));
                     }
                     scenario = Some(s.to_string());
                 }
             }
         }
+        // Without --format the extension names the format: another would write one format
+        // under the name of another (`--out x.parquet` a CSV).
+        if let (None, Some(path)) = (format, &out) {
+            crate::io::cli::check_extension("--out", path, Format::EXTENSIONS, "the batch writes")
+                .map_err(|e| format!("{e} (or name the format with --format csv|npy|mcap)"))?;
+        }
         Ok(BatchArgs {
-            scenario: scenario.ok_or_else(|| format!("missing SCENARIO\n{USAGE}"))?,
+            scenario: scenario.ok_or_else(|| {
+                format!(
+                    "which scenario? give SCENARIO.yaml, or `default` for the embedded one\n  {}",
+                    crate::io::cli::see_help("batch")
+                )
+            })?,
             duration_s,
             out,
             every,

@@ -1,6 +1,7 @@
 //! The thin I/O layer over the model: ROS 2 node, headless batch runs.
 
 pub mod batch;
+pub mod cli;
 pub mod fleet_batch;
 pub mod fleet_timeline;
 pub mod output;

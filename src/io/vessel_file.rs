@@ -9,44 +9,79 @@ use std::fmt::Write as _;
 
 use crate::model::vessel::clarke83::{clarke83, yaw_radius_of_gyration_m, MainDimensions};
 
-const USAGE: &str = "usage: vessel-sim vessel clarke83 --length-m L --beam-m B --draft-m T --block-coefficient Cb [--speed-mps U] [--name NAME] [--out FILE]";
+pub const USAGE: &str = "usage: vessel-sim vessel clarke83 --length-m L --beam-m B --draft-m T --block-coefficient Cb [--speed-mps U] [--name NAME] [--out FILE]";
 
 const RHO: f64 = 1025.0;
 const G: f64 = 9.81;
 
+/// The generators of `vessel-sim vessel`.
+pub const GENERATORS: &[&str] = &["clarke83"];
+
 /// Entry point of `vessel-sim vessel ...` (the arguments after `vessel`).
 pub fn main(argv: &[String]) -> Result<(), String> {
+    use crate::io::cli;
     match argv.first().map(String::as_str) {
         Some("clarke83") => {}
-        _ => return Err(USAGE.to_string()),
+        Some(other) => {
+            let hint = cli::closest(other, GENERATORS.iter().copied())
+                .map(|g| format!("\n  did you mean '{g}'?"))
+                .unwrap_or_default();
+            return Err(format!(
+                "unknown generator '{other}' (the generators: {}){hint}\n  {}",
+                GENERATORS.join(", "),
+                cli::see_help("vessel")
+            ));
+        }
+        None => {
+            return Err(format!(
+                "which generator? ({})\n  {}",
+                GENERATORS.join(", "),
+                cli::see_help("vessel")
+            ))
+        }
     }
+    let command = "vessel clarke83";
     let mut dims = [None; 4];
     let keys = ["--length-m", "--beam-m", "--draft-m", "--block-coefficient"];
     let (mut speed, mut name, mut out) = (None, "clarke83_ship".to_string(), None);
     let mut it = argv[1..].iter();
     while let Some(k) = it.next() {
-        let v = it
-            .next()
-            .ok_or_else(|| format!("{k}: expected a value\n{USAGE}"))?;
+        // Which dimension, or None for the other options; an unknown one before its value.
+        let dim = match k.as_str() {
+            "--speed-mps" | "--name" | "--out" => None,
+            s => Some(
+                keys.iter()
+                    .position(|key| *key == s)
+                    .ok_or_else(|| cli::unexpected(command, k, &cli::options_in(USAGE)))?,
+            ),
+        };
+        let what = match k.as_str() {
+            "--name" => "NAME",
+            "--out" => "FILE",
+            _ => "a number",
+        };
+        let v = cli::value(command, k, what, &mut it)?;
         let number = || -> Result<f64, String> {
             v.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| format!("{k}: expected a number, got `{v}`"))
         };
-        match k.as_str() {
-            "--speed-mps" => speed = Some(number()?),
-            "--name" => name = v.clone(),
-            "--out" => out = Some(v.clone()),
-            _ => match keys.iter().position(|key| key == k) {
-                Some(i) => dims[i] = Some(number()?),
-                None => return Err(format!("unknown option `{k}`\n{USAGE}")),
-            },
+        match (dim, k.as_str()) {
+            (Some(i), _) => dims[i] = Some(number()?),
+            (None, "--speed-mps") => speed = Some(number()?),
+            (None, "--name") => name = v.clone(),
+            (None, _) => out = Some(v.clone()),
         }
     }
     let mut d = [0.0; 4];
     for (i, key) in keys.iter().enumerate() {
-        d[i] = dims[i].ok_or_else(|| format!("missing {key}\n{USAGE}"))?;
+        d[i] = dims[i].ok_or_else(|| {
+            format!(
+                "missing {key}\n  {}",
+                crate::io::cli::see_help("vessel clarke83")
+            )
+        })?;
     }
     let dims = MainDimensions {
         length_m: d[0],

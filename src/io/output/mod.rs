@@ -26,6 +26,8 @@ pub enum Format {
 
 impl Format {
     pub const NAMES: &'static str = "csv, npy, mcap";
+    /// The extensions of the files written, one per format (`from_path` reads them).
+    pub const EXTENSIONS: &'static [&'static str] = &["csv", "npy", "mcap"];
 
     pub fn from_name(s: &str) -> Option<Format> {
         match s.to_ascii_lowercase().as_str() {

@@ -46,12 +46,20 @@ fn node_settings(sim: &SimulationConfig, ros: &RosConfig, args: RosArgs) -> Node
     }
 }
 
-/// Read `path` (or the embedded default), apply the ROS arguments, build everything.
-pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
-    let scenario = match path {
+/// Read `path` (or the embedded default), apply the ROS arguments, build everything;
+/// `duration_s` (`run --duration`) over the file's `simulation.duration_s`.
+pub fn load(
+    path: Option<&Path>,
+    args: RosArgs,
+    duration_s: Option<f64>,
+) -> Result<Loaded, ConfigError> {
+    let mut scenario = match path {
         Some(p) => Scenario::from_file(p)?,
         None => Scenario::embedded_default()?,
     };
+    if duration_s.is_some() {
+        scenario.simulation.duration_s = duration_s;
+    }
     scenario.ros.validate(&scenario.origin, &scenario.text)?;
     let sim = &scenario.simulation;
     let settings = node_settings(sim, &scenario.ros, args);
@@ -142,9 +150,17 @@ pub fn is_fleet(path: &Path) -> bool {
         .is_some_and(|v| v.get("vessels").is_some())
 }
 
-/// Read the fleet scenario `path`, apply the ROS arguments, build the world.
-pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError> {
-    let fleet = FleetScenario::from_file(path)?;
+/// Read the fleet scenario `path`, apply the ROS arguments, build the world; `duration_s`
+/// as `load`'s.
+pub fn load_fleet(
+    path: &Path,
+    args: RosArgs,
+    duration_s: Option<f64>,
+) -> Result<LoadedFleet, ConfigError> {
+    let mut fleet = FleetScenario::from_file(path)?;
+    if duration_s.is_some() {
+        fleet.simulation.duration_s = duration_s;
+    }
     fleet.ros.validate(&fleet.origin, &fleet.text)?;
     let settings = node_settings(&fleet.simulation, &fleet.ros, args);
     let plan =
@@ -222,12 +238,18 @@ pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError
 }
 
 /// `vessel-sim run|check FLEET.yaml`: the exit code.
-pub fn run_fleet(path: &Path, args: RosArgs, check: bool, csv: bool) -> i32 {
+pub fn run_fleet(
+    path: &Path,
+    args: RosArgs,
+    duration_s: Option<f64>,
+    check: bool,
+    csv: bool,
+) -> i32 {
     if csv {
         eprintln!("vessel-sim: --csv records one craft; for a fleet run `vessel-sim batch` (one table per vessel)");
         return 2;
     }
-    let loaded = match load_fleet(path, args) {
+    let loaded = match load_fleet(path, args, duration_s) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("vessel-sim: {e}");

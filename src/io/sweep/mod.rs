@@ -64,11 +64,7 @@ impl SweepArgs {
             quiet: false,
         };
         while let Some(arg) = it.next() {
-            let mut value = |name: &str| {
-                it.next()
-                    .cloned()
-                    .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
-            };
+            let mut value = |name: &str| crate::io::cli::value("sweep", name, "", &mut it);
             match arg.as_str() {
                 "--jobs" | "-j" => {
                     let v = value("--jobs")?;
@@ -100,10 +96,20 @@ impl SweepArgs {
                 "--list" => a.list = true,
                 "--quiet" | "-q" => a.quiet = true,
                 "-h" | "--help" => return Err(USAGE.to_string()),
-                s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{USAGE}")),
+                s if s.starts_with('-') => {
+                    let help = crate::io::cli::sweep_help(USAGE);
+                    let known = crate::io::cli::options_in(&help);
+                    return Err(crate::io::cli::unexpected("sweep", s, &known));
+                }
                 s => {
-                    if file.is_some() {
-                        return Err(format!("unexpected argument `{s}`\n{USAGE}"));
+                    if let Some(first) = &file {
+                        let first = Path::new(first).display().to_string();
+                        return Err(crate::io::cli::extra_positional(
+                            "sweep",
+                            s,
+                            "SWEEP.yaml",
+                            &first,
+                        ));
                     }
                     file = Some(PathBuf::from(s));
                 }
@@ -627,15 +633,13 @@ fn merge_main(args: &[String]) -> Result<(), String> {
     while let Some(a) = it.next() {
         match a.as_str() {
             "--partial" => partial = true,
-            "--out" | "-o" => {
-                out = Some(
-                    it.next()
-                        .ok_or_else(|| format!("--out needs a value\n{USAGE}"))?
-                        .clone(),
-                )
-            }
+            "--out" | "-o" => out = Some(crate::io::cli::value("sweep merge", a, "FILE", &mut it)?),
             "-h" | "--help" => return Err(USAGE.into()),
-            s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{USAGE}")),
+            s if s.starts_with('-') => {
+                let help = crate::io::cli::merge_help(USAGE);
+                let known = crate::io::cli::options_in(&help);
+                return Err(crate::io::cli::unexpected("sweep merge", s, &known));
+            }
             s => files.push(s.to_string()),
         }
     }

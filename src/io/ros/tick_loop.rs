@@ -72,6 +72,47 @@ struct Run {
     last_diag: (Instant, u64),
     last_published_stamp: i64,
     lockstep_started: bool,
+    /// Wall time paused so far (the intervals closed), and since when if paused now.
+    paused_wall: Duration,
+    paused_since: Option<Instant>,
+    /// Ticks taken while paused (`~/step`): not the running pace.
+    paused_ticks: u64,
+}
+
+impl Run {
+    /// Wall time paused in all, the open interval included.
+    fn paused_wall(&self) -> Duration {
+        self.paused_wall + self.paused_since.map_or(Duration::ZERO, |t| t.elapsed())
+    }
+}
+
+/// The node's exit summary, one JSON line on stderr.
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    summary: &'static str,
+    mode: &'a str,
+    ticks: u64,
+    sim_time_s: f64,
+    wall_s: f64,
+    /// Simulated time per wall time while running: ticks stepped while paused, and the
+    /// wall time paused, are left out of it.
+    real_time_factor: f64,
+    overruns: u64,
+    jitter_us: JitterUs,
+    publish_failures: u64,
+    lockstep_timeouts: u64,
+    watchdog_trips: u64,
+    max_step_us: f64,
+    max_publish_us: f64,
+    paused_wall_s: f64,
+    paused_ticks: u64,
+}
+
+#[derive(serde::Serialize)]
+struct JitterUs {
+    p50: f64,
+    p99: f64,
+    max: f64,
 }
 
 /// What a lockstep wait came to.
@@ -164,6 +205,9 @@ impl Loop {
             last_diag: (Instant::now(), 0),
             last_published_stamp: tb.stamp(0).to_nanos(),
             lockstep_started: false,
+            paused_wall: Duration::ZERO,
+            paused_since: (configured == Mode::Paused).then(Instant::now),
+            paused_ticks: 0,
         };
 
         self.out.send(OutMsg::Static(tb.stamp(0)));
@@ -229,6 +273,9 @@ impl Loop {
             let stepped = std::mem::take(&mut r.step_once);
             let before = r.tick;
             self.tick(&mut stats, &mut r, tb);
+            if r.paused {
+                r.paused_ticks += r.tick - before;
+            }
             if stats.fault_unreported {
                 // A fault is on /diagnostics at once, at ERROR, not at the next second.
                 self.publish_diagnostics(&mut stats, &mut r, tb);
@@ -245,14 +292,35 @@ impl Loop {
         let wall = started.elapsed().as_secs_f64();
         let (p50, p99, max) = Jitter::stats(&stats.jitter.run);
         let sim_s = r.tick as f64 * step_s;
-        let lockstep_timeouts: u64 = self.vessels.iter().map(|v| v.lockstep_timeouts).sum();
-        let watchdog_trips: u64 = self.vessels.iter().map(|v| v.watchdog.trips).sum();
-        eprintln!(
-            "{{\"summary\":\"vessel-sim\",\"mode\":\"{}\",\"ticks\":{},\"sim_time_s\":{:.6},\"wall_s\":{:.6},\"real_time_factor\":{:.3},\"overruns\":{},\"jitter_us\":{{\"p50\":{:.1},\"p99\":{:.1},\"max\":{:.1}}},\"publish_failures\":{},\"lockstep_timeouts\":{},\"watchdog_trips\":{},\"max_step_us\":{:.1},\"max_publish_us\":{:.1}}}",
-            configured.name(), r.tick, sim_s, wall, if wall > 0.0 { sim_s / wall } else { 0.0 },
-            stats.overruns, p50, p99, max, self.out.failures.load(Ordering::Relaxed), lockstep_timeouts, watchdog_trips,
-            stats.max_step_us, f64::from_bits(self.max_publish_us.load(Ordering::Relaxed))
-        );
+        let paused_s = r.paused_wall().as_secs_f64();
+        let running_s = wall - paused_s;
+        let running_sim_s = (r.tick - r.paused_ticks) as f64 * step_s;
+        let summary = Summary {
+            summary: "vessel-sim",
+            mode: configured.name(),
+            ticks: r.tick,
+            sim_time_s: sim_s,
+            wall_s: wall,
+            real_time_factor: if running_s > 0.0 {
+                running_sim_s / running_s
+            } else {
+                0.0
+            },
+            overruns: stats.overruns,
+            jitter_us: JitterUs { p50, p99, max },
+            publish_failures: self.out.failures.load(Ordering::Relaxed),
+            lockstep_timeouts: self.vessels.iter().map(|v| v.lockstep_timeouts).sum(),
+            watchdog_trips: self.vessels.iter().map(|v| v.watchdog.trips).sum(),
+            max_step_us: stats.max_step_us,
+            max_publish_us: f64::from_bits(self.max_publish_us.load(Ordering::Relaxed)),
+            paused_wall_s: paused_s,
+            paused_ticks: r.paused_ticks,
+        };
+        // serde_json writes a NaN (no jitter measured) as null, still JSON.
+        match serde_json::to_string(&summary) {
+            Ok(line) => eprintln!("{line}"),
+            Err(e) => warn!("exit summary: {e}"),
+        }
         match stats.last_fault {
             Some(f) if self.settings.duration_s.is_some() => Err(f),
             _ => Ok(()),
@@ -436,6 +504,12 @@ impl Loop {
                 let msg = if p { "paused" } else { "running" };
                 if r.paused && !p {
                     r.anchor = (Instant::now(), r.tick);
+                    if let Some(t) = r.paused_since.take() {
+                        r.paused_wall += t.elapsed();
+                    }
+                }
+                if p && !r.paused {
+                    r.paused_since = Some(Instant::now());
                 }
                 r.paused = p;
                 let _ = reply.send(msg.to_string());

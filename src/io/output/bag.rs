@@ -146,6 +146,9 @@ struct Topic {
     count: u64,
 }
 
+/// The ROS 2 distribution the bag names: the one the node speaks, fixed by the build.
+pub const ROS_DISTRO: &str = ros2_client::COMPILED_ROS_DISTRO.as_str();
+
 /// A rosbag2 MCAP file being written: channels open on a topic's first message.
 pub struct BagWriter<W: Write> {
     mcap: McapWriter<W>,
@@ -259,16 +262,25 @@ impl<W: Write> BagWriter<W> {
             ));
         }
         format!(
-            "version: 9\nstorage_identifier: mcap\nduration:\n  nanoseconds: {duration}\nstarting_time:\n  nanoseconds_since_epoch: {start}\nmessage_count: {count}\ntopics_with_message_count:{topics}\ncompression_format: \"\"\ncompression_mode: \"\"\nrelative_file_paths:\n  - {f}\nfiles:\n  - path: {f}\n    starting_time:\n      nanoseconds_since_epoch: {start}\n    duration:\n      nanoseconds: {duration}\n    message_count: {count}\ncustom_data: ~\nros_distro: \"\"",
-            f = self.file_name
+            "version: 9\nstorage_identifier: mcap\nduration:\n  nanoseconds: {duration}\nstarting_time:\n  nanoseconds_since_epoch: {start}\nmessage_count: {count}\ntopics_with_message_count:{topics}\ncompression_format: \"\"\ncompression_mode: \"\"\nrelative_file_paths:\n  - {f}\nfiles:\n  - path: {f}\n    starting_time:\n      nanoseconds_since_epoch: {start}\n    duration:\n      nanoseconds: {duration}\n    message_count: {count}\ncustom_data: ~\nros_distro: {distro}",
+            f = self.file_name,
+            distro = ROS_DISTRO,
         )
     }
 
     /// Writes the metadata, index and footer; returns the output.
     pub fn finish(mut self) -> Result<W, String> {
         let metadata = self.metadata();
-        self.mcap
-            .add_metadata("rosbag2", vec![("serialized_metadata".into(), metadata)]);
+        // Jazzy's storage plugin writes `serialized_metadata` (whose `ros_distro` its reader,
+        // and so `ros2 bag info`, shows), Humble's and Iron's the distribution alone as
+        // `ROS_DISTRO`, which Jazzy's reader also reads: both, in the one record.
+        self.mcap.add_metadata(
+            "rosbag2",
+            vec![
+                ("serialized_metadata".into(), metadata),
+                ("ROS_DISTRO".into(), ROS_DISTRO.to_string()),
+            ],
+        );
         self.mcap.finish().map_err(|e| format!("writing MCAP: {e}"))
     }
 }

@@ -161,6 +161,11 @@ Generators:
               (`vessel-sim vessel clarke83 --help`)
 
 {clarke83_usage}
+
+Options:
+  -h, --help  print this help
+
+Exit codes: 0 written; 2 bad arguments (the reason on stderr).
 "
     )
 }

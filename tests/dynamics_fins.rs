@@ -205,7 +205,7 @@ fn scenarios_command_fins_by_name_and_refuse_unknown_ones() {
     let e = Scenario::from_yaml_str(&bad, "s.yaml", Path::new(".")).unwrap_err();
     assert_eq!(e.key_path, "commands.fin_angle_deg.elevator", "{e}");
     assert!(
-        e.message.contains("no fin named `elevator`") && e.message.contains("stern_planes"),
+        e.message.contains("no fin named 'elevator'") && e.message.contains("stern_planes"),
         "{e}"
     );
 }

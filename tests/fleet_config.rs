@@ -104,7 +104,7 @@ fn per_vessel_sections_report_their_own_key_paths_and_lines() {
     let e = fleet_err(&bad);
     assert!(
         e.starts_with(&format!(
-            "f.yaml:{}: vessels[1].commands.thruster_speed.prt: no thruster named `prt`",
+            "f.yaml:{}: vessels[1].commands.thruster_speed.prt: no thruster named 'prt'",
             line_of(&bad, "thruster_speed: {prt", 0)
         )),
         "{e}"
@@ -115,7 +115,7 @@ fn per_vessel_sections_report_their_own_key_paths_and_lines() {
     );
     let e = fleet_err(&bad);
     assert!(
-        e.contains("vessels[1]") && e.contains("unknown field `colour`"),
+        e.contains("vessels[1]") && e.contains("unknown key 'colour'"),
         "{e}"
     );
     // The timeline's thruster names are the named vessel's.
@@ -146,7 +146,7 @@ fn fleet_errors_name_file_line_and_key() {
     assert_eq!(
         fleet_err(&bad),
         format!(
-            "f.yaml:{}: timeline[0].vessel: no vessel named `charlie`; the fleet has [\"alpha\", \"bravo\"]",
+            "f.yaml:{}: timeline[0].vessel: no vessel named 'charlie'; the fleet: [alpha, bravo]",
             line_of(&bad, "vessel: charlie", 0)
         )
     );

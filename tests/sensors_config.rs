@@ -56,7 +56,7 @@ fn bad_sensors_are_refused_with_file_line_key_and_reason() {
     }
     assert_eq!(
         refused("vessel: otter_consistent\ntimeline:\n  - at_s: 5\n    sensor_faults:\n      - {sensor: lidar, fault: outage, duration_s: 1}\n"),
-        "s.yaml:5: timeline[0].sensor_faults[0].sensor: no sensor named `lidar`; the scenario has [\"imu\", \"gnss\", \"compass\"]"
+        "s.yaml:5: timeline[0].sensor_faults[0].sensor: no sensor named 'lidar'; the scenario's sensors: [imu, gnss, compass]"
     );
     assert_eq!(
         refused("vessel: otter_consistent\ntimeline:\n  - at_s: 5\n    sensor_faults:\n      - sensor: gnss\n        fault: drift\n        duration_s: 1\n"),

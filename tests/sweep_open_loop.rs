@@ -41,7 +41,7 @@ fn refuses_bad_sweep_files_with_file_line_and_key() {
             "environment.current.speed_mps: [0.0, 0.4]",
             "environment.current.sped_mps: [0.0, 0.4]",
             "s.yaml:7: axes.environment.current.sped_mps: the value 0.0 is refused",
-            "unknown field `sped_mps`",
+            "unknown key 'sped_mps'; did you mean 'speed_mps'?",
         ),
         (
             "0..360 step 120",

@@ -49,7 +49,7 @@ fn unknown_key() {
         &text,
         "rigid_body.colour",
         "colour: red",
-        "unknown field `colour`",
+        "unknown key 'colour'",
     );
 }
 
@@ -58,7 +58,7 @@ fn missing_field() {
     let text = otter_text().replace("  mass_kg: 80.0\n", "");
     let e = load(&text).unwrap_err();
     assert_eq!(e.key_path, "rigid_body");
-    assert!(e.message.contains("missing field `mass_kg`"), "{e}");
+    assert!(e.message.contains("missing key 'mass_kg'"), "{e}");
     assert_eq!(e.line, Some(line_of(&text, "rigid_body:")), "{e}");
 }
 
@@ -80,7 +80,7 @@ fn wrong_type() {
         &text,
         "rigid_body.mass_kg",
         "mass_kg: heavy",
-        "invalid type",
+        "expected a number, got the text 'heavy'",
     );
 }
 

@@ -78,13 +78,13 @@ fn errors_name_line_and_key_path() {
             "vessel: otter\nsimulation:\n  mode: warp\n",
             "simulation.mode",
             "mode: warp",
-            "unknown variant `warp`",
+            "unknown value 'warp'",
         ),
         (
             "vessel: otter\nsimulaton:\n  rate_hz: 10\n",
             "simulaton",
             "simulaton:",
-            "unknown field",
+            "unknown key 'simulaton'; did you mean 'simulation'?",
         ),
         (
             "vessel: dinghy\n",
@@ -96,13 +96,13 @@ fn errors_name_line_and_key_path() {
             "vessel: otter\ncommands:\n  thruster_speed: {bow: 3}\n",
             "commands.thruster_speed.bow",
             "thruster_speed",
-            "no thruster named `bow`",
+            "no thruster named 'bow'",
         ),
         (
             "vessel: otter\ntimeline:\n  - at_s: 5\n    fail_thrusters: [aft]\n",
             "timeline[0].fail_thrusters[0]",
             "fail_thrusters",
-            "no thruster named `aft`",
+            "no thruster named 'aft'",
         ),
         (
             "vessel: otter\ntimeline:\n  - at_s: -1\n",

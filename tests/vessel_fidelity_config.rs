@@ -93,7 +93,7 @@ fn propeller_values_are_checked() {
         ),
         "thrusters[0].thrust.propeller.advance_speed",
         "advance_speed: sideways",
-        "unknown variant `sideways`",
+        "unknown value 'sideways'",
     );
     expect_err(
         &replaced(

@@ -1104,8 +1104,8 @@ fn from_yaml_section<T: serde::de::DeserializeOwned + Default>(
     text: &str,
     key: &str,
 ) -> Result<T, ConfigError> {
-    let doc: Value = serde_yaml::from_str(text)
-        .map_err(|e| ConfigError::new(origin, e.location().map(|l| l.line()), "", e.to_string()))?;
+    let doc: Value =
+        serde_yaml::from_str(text).map_err(|e| super::error::syntax_error(origin, text, &e))?;
     let Some(section) = doc.get(key) else {
         return Ok(T::default());
     };
@@ -1116,7 +1116,7 @@ fn from_yaml_section<T: serde::de::DeserializeOwned + Default>(
         } else {
             format!("{key}.{inner}")
         };
-        let msg = e.inner().to_string();
+        let msg = super::error::plain(&e.inner().to_string());
         ConfigError::at(origin, text, &path, msg)
     })
 }
@@ -1191,8 +1191,10 @@ impl EnvironmentConfig {
                 }
             }
         }
-        let cfg: EnvironmentConfig = serde_path_to_error::deserialize(root)
-            .map_err(|e| format!("`environment.{}`: {}", e.path(), e.inner()))?;
+        let cfg: EnvironmentConfig = serde_path_to_error::deserialize(root).map_err(|e| {
+            let msg = e.inner().to_string();
+            format!("`environment.{}`: {}", e.path(), super::error::plain(&msg))
+        })?;
         cfg.validate("<ros parameter>", "")
             .map_err(|e| format!("`{}`: {}", e.key_path, e.message))?;
         *self = cfg;

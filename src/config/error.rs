@@ -1,4 +1,7 @@
-//! The one error type of configuration: file, line, key path, what was expected.
+//! The one error type of configuration: file, line, key path, what was expected; serde's
+//! and libyaml's messages put in words.
+
+use super::text::{did_you_mean, hint_and_list};
 
 /// A configuration error, printed as `file:line: key.path: message`.
 #[derive(Clone, Debug, PartialEq)]
@@ -7,6 +10,8 @@ pub struct ConfigError {
     pub file: String,
     /// 1-based line of the offending key, when known.
     pub line: Option<usize>,
+    /// 1-based column, for YAML syntax errors (where the parser stopped).
+    pub column: Option<usize>,
     /// Dotted key path, e.g. `vessel.mass_kg` or `thrusters[1].k_ahead`.
     pub key_path: String,
     /// What was wrong and what was expected.
@@ -15,9 +20,10 @@ pub struct ConfigError {
 
 impl std::fmt::Display for ConfigError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "{}:{}: ", self.file, line)?,
-            None => write!(f, "{}: ", self.file)?,
+        match (self.line, self.column) {
+            (Some(line), Some(column)) => write!(f, "{}:{line}:{column}: ", self.file)?,
+            (Some(line), None) => write!(f, "{}:{line}: ", self.file)?,
+            (None, _) => write!(f, "{}: ", self.file)?,
         }
         if !self.key_path.is_empty() {
             write!(f, "{}: ", self.key_path)?;
@@ -38,6 +44,7 @@ impl ConfigError {
         Self {
             file: file.to_string(),
             line,
+            column: None,
             key_path: key_path.to_string(),
             message: message.into(),
         }
@@ -50,13 +57,20 @@ impl ConfigError {
 }
 
 /// Deserialize `T` from YAML `text`; errors name `origin`, the line, the key path
-/// (`serde_path_to_error`) and what serde expected.
+/// (`serde_path_to_error`) and what was expected, in words; a syntax error is explained
+/// with its line and column.
 pub fn parse_yaml<T: serde::de::DeserializeOwned>(
     text: &str,
     origin: &str,
 ) -> Result<T, ConfigError> {
     let de = serde_yaml::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
+        // serde_yaml hands over the events read before a syntax error, so a type error on
+        // them (an unclosed `{` swallows the next line into a value) may come first: the
+        // syntax error, if any, is the one to report.
+        if let Err(syntax) = serde_yaml::from_str::<serde_yaml::Value>(text) {
+            return syntax_error(origin, text, &syntax);
+        }
         let path = clean_path(&e.path().to_string());
         let inner = e.into_inner();
         let msg = strip_path_prefix(&strip_location(&inner.to_string()), &path);
@@ -69,8 +83,221 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(
         }
         .or_else(|| inner.location().map(|l| l.line()))
         .or_else(|| locate_line(text, &path));
-        ConfigError::new(origin, line, &path, msg)
+        ConfigError::new(origin, line, &path, plain(&msg))
     })
+}
+
+/// A YAML syntax error of `text` (what libyaml reports) as a ConfigError at the line and
+/// column to look at, saying what is wrong and how to write it instead.
+pub fn syntax_error(origin: &str, text: &str, e: &serde_yaml::Error) -> ConfigError {
+    let raw = e.to_string();
+    let (problem, context) = match raw.split_once(", while ") {
+        Some((p, c)) => (p, Some(c)),
+        None => (raw.as_str(), None),
+    };
+    let (problem, at) = split_mark(problem);
+    let at = at.or_else(|| e.location().map(|l| (l.line(), l.column())));
+    let (context, context_at) = match context {
+        Some(c) => {
+            let (c, m) = split_mark(c);
+            (Some(c), m)
+        }
+        None => (None, None),
+    };
+    let lines: Vec<&str> = text.lines().collect();
+    let line_text = |n: usize| lines.get(n.wrapping_sub(1)).copied().unwrap_or("");
+    let indent = |l: &str| l.len() - l.trim_start_matches(' ').len();
+    // The content line before line `n` (1-based), skipping blanks and comments.
+    let previous = |n: usize| {
+        (1..n).rev().find(|&i| {
+            let t = line_text(i).trim();
+            !t.is_empty() && !t.starts_with('#')
+        })
+    };
+    let key_of = |l: &str| {
+        let t = l.trim_start().trim_start_matches("- ");
+        t.split(':').next().unwrap_or(t).trim().to_string()
+    };
+    let (mut line, mut column) = at.map_or((None, None), |(l, c)| (Some(l), Some(c)));
+    let message = match problem {
+        "found character that cannot start any token"
+        | "found a tab character that violates indentation"
+            if at.is_some_and(|(l, _)| line_text(l).contains('\t')) =>
+        {
+            let l = at.map(|(l, _)| l).unwrap_or(0);
+            column = line_text(l).find('\t').map(|c| c + 1).or(column);
+            "a tab character: YAML indents with spaces only; replace the tab with spaces"
+                .to_string()
+        }
+        "found character that cannot start any token" => {
+            let c = at
+                .and_then(|(l, c)| line_text(l).chars().nth(c.saturating_sub(1)))
+                .map(|c| format!("'{c}' "))
+                .unwrap_or_default();
+            format!("the character {c}cannot start a value here: put the value in quotes")
+        }
+        p if p.starts_with("did not find expected ',' or '") => {
+            let (open, close, what) = if p.ends_with("'}'") {
+                ('{', '}', "mapping")
+            } else {
+                ('[', ']', "list")
+            };
+            match context_at {
+                Some((l, c)) if !closed_on_its_line(line_text(l), c, open, close) => {
+                    (line, column) = (Some(l), Some(c));
+                    format!(
+                        "this '{open}' is never closed: end the {what} with '{close}' on the same line (or give its items as lines of their own, without '{open}')"
+                    )
+                }
+                _ => format!(
+                    "expected ',' between the items of a {what} in '{open}...{close}' (or its closing '{close}')"
+                ),
+            }
+        }
+        "mapping values are not allowed in this context" => {
+            let l = line.unwrap_or(0);
+            let here = line_text(l);
+            let prev = previous(l).map(|p| (p, line_text(p)));
+            match prev {
+                Some((p, pt)) if !pt.contains(':') && !pt.trim_start().starts_with('-') => {
+                    (line, column) = (Some(p), Some(indent(pt) + 1));
+                    let t = pt.trim();
+                    let fix = match t.split_once(' ') {
+                        Some((k, v)) => format!("'{k}: {}'", v.trim()),
+                        None => format!("'{t}:'"),
+                    };
+                    format!("'{t}' has no ':' after its key: write {fix}")
+                }
+                Some((p, pt)) if indent(here) > indent(pt) && !pt.trim_end().ends_with(':') => {
+                    column = Some(indent(here) + 1);
+                    format!(
+                        "'{}' is indented more than '{}' on line {p}, which already has a value: keys of one mapping start in the same column (column {} here)",
+                        key_of(here),
+                        key_of(pt),
+                        indent(pt) + 1
+                    )
+                }
+                _ => "a value with ': ' in it: put the value in quotes".to_string(),
+            }
+        }
+        "did not find expected key" => {
+            let l = line.unwrap_or(0);
+            let here = line_text(l);
+            match previous(l).map(|p| (p, line_text(p))) {
+                Some((p, pt)) => format!(
+                    "'{}' is indented to column {}, the keys above it to column {} (line {p}): keys of one mapping start in the same column",
+                    key_of(here),
+                    indent(here) + 1,
+                    indent(pt) + 1
+                ),
+                None => "a key is indented wrongly: keys of one mapping start in the same column".into(),
+            }
+        }
+        "did not find expected '-' indicator" => {
+            let l = line.unwrap_or(0);
+            let here = line_text(l);
+            // The item above: `- first_key: ...`, its keys in the column after `- `.
+            let item = (1..l)
+                .rev()
+                .map(|i| (i, line_text(i)))
+                .find(|(_, t)| t.trim_start().starts_with("- ") && indent(t) < indent(here));
+            match item {
+                Some((i, t)) => format!(
+                    "'{}' is indented to column {}, the keys of the list item on line {i} ('{}') start in column {}: line it up with them, or start a new item with '- ' in column {}",
+                    key_of(here),
+                    indent(here) + 1,
+                    key_of(t),
+                    indent(t) + 3,
+                    indent(t) + 1
+                ),
+                None => format!(
+                    "'{}' is indented to column {}, which is no key's column of the list above it",
+                    key_of(here),
+                    indent(here) + 1
+                ),
+            }
+        }
+        "could not find expected ':'" => {
+            let (l, c) = context_at.or(at).unwrap_or((0, 0));
+            (line, column) = (Some(l), Some(c));
+            let t = line_text(l).trim();
+            let fix = match t.split_once(' ') {
+                Some((k, v)) => format!("'{k}: {}'", v.trim()),
+                None => format!("'{t}:'"),
+            };
+            format!("'{t}' has no ':' after its key: write {fix}")
+        }
+        "found unexpected end of stream" if context.is_some_and(|c| c.contains("quoted")) => {
+            (line, column) = context_at.map_or((line, column), |(l, c)| (Some(l), Some(c)));
+            "this quote is never closed: end the text with the same quote".into()
+        }
+        p if p.starts_with("duplicate entry with key ") => {
+            let key = p["duplicate entry with key ".len()..].trim_matches('"');
+            let hits: Vec<usize> = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| {
+                    let t = l.trim_start().trim_start_matches("- ");
+                    t.strip_prefix(key)
+                        .is_some_and(|r| r.trim_start().starts_with(':'))
+                })
+                .map(|(i, _)| i + 1)
+                .collect();
+            if let Some(&second) = hits.get(1) {
+                (line, column) = (Some(second), Some(indent(line_text(second)) + 1));
+            }
+            format!("key '{key}' given twice in the same mapping")
+        }
+        _ => match context {
+            Some(c) => format!("{problem}, while {c}"),
+            None => problem.to_string(),
+        },
+    };
+    ConfigError {
+        file: origin.to_string(),
+        line,
+        column,
+        key_path: String::new(),
+        message: format!("YAML syntax: {message}"),
+    }
+}
+
+/// "what happened at line L column C" -> ("what happened", Some((L, C))).
+fn split_mark(s: &str) -> (&str, Option<(usize, usize)>) {
+    if let Some(i) = s.rfind(" at line ") {
+        if let Some((l, c)) = s[i + " at line ".len()..].split_once(" column ") {
+            if let (Ok(l), Ok(c)) = (l.trim().parse(), c.trim().parse()) {
+                return (&s[..i], Some((l, c)));
+            }
+        }
+    }
+    (s, None)
+}
+
+/// Whether the `open` bracket at 1-based `column` of `line` is closed later on that line
+/// (brackets inside quotes and comments not counted).
+fn closed_on_its_line(line: &str, column: usize, open: char, close: char) -> bool {
+    let mut depth = 0i32;
+    let mut quote: Option<char> = None;
+    for c in line.chars().skip(column.saturating_sub(1)) {
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None => match c {
+                '\'' | '"' => quote = Some(c),
+                '#' => return false,
+                c if c == open => depth += 1,
+                c if c == close => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return true;
+                    }
+                }
+                _ => {}
+            },
+        }
+    }
+    false
 }
 
 /// serde_yaml starts some messages with the path (`rigid_body: unknown field ...`);
@@ -96,7 +323,12 @@ pub fn parse_value<T: serde::de::DeserializeOwned>(
     serde_path_to_error::deserialize(value).map_err(|e| {
         let path = join_path(prefix, &clean_path(&e.path().to_string()));
         let inner = e.into_inner();
-        ConfigError::at(origin, text, &path, strip_location(&inner.to_string()))
+        ConfigError::at(
+            origin,
+            text,
+            &path,
+            plain(&strip_location(&inner.to_string())),
+        )
     })
 }
 
@@ -232,5 +464,164 @@ thrusters:
             ConfigError::at("v.yaml", YAML, "thrusters[1].k_ahead", "must be > 0").to_string(),
             "v.yaml:11: thrusters[1].k_ahead: must be > 0"
         );
+    }
+}
+
+/// serde's message in words a user of a YAML file knows: keys and values rather than
+/// fields and variants, "a number" rather than "f64", a suggestion where a name is close
+/// to one of those expected. Messages of our own pass through unchanged.
+pub fn plain(msg: &str) -> String {
+    if let Some(rest) = msg.strip_prefix("unknown field ") {
+        if let Some((name, names)) = name_and_alternatives(rest) {
+            return unknown("key", &name, &names, "the keys here");
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("unknown variant ") {
+        if let Some((name, names)) = name_and_alternatives(rest) {
+            return unknown("value", &name, &names, "the values here");
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("missing field ") {
+        if let Some(name) = backticked(rest).filter(|(_, tail)| tail.is_empty()) {
+            return format!("missing key '{}'", name.0);
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("duplicate field ") {
+        if let Some(name) = backticked(rest).filter(|(_, tail)| tail.is_empty()) {
+            return format!("key '{}' given twice", name.0);
+        }
+    }
+    for head in ["invalid type: ", "invalid value: "] {
+        if let Some(rest) = msg.strip_prefix(head) {
+            if let Some((got, expected)) = rest.rsplit_once(", expected ") {
+                return format!(
+                    "expected {}, got {}",
+                    expected_words(expected),
+                    got_words(got)
+                );
+            }
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("invalid length ") {
+        if let Some((n, expected)) = rest.split_once(", expected ") {
+            return format!(
+                "expected {}, got {}",
+                expected_words(expected),
+                count_items(n)
+            );
+        }
+    }
+    if let Some(name) = msg.strip_prefix("data did not match any variant of untagged enum ") {
+        return match name {
+            "VesselClassRef" => "expected a vessel class number 1..17 or its name".into(),
+            _ => "not one of the forms this value takes".into(),
+        };
+    }
+    msg.to_string()
+}
+
+/// "`x`, expected one of `a`, `b`" (or "`a` or `b`", "`a`", "there are no fields") ->
+/// ("x", [a, b]).
+fn name_and_alternatives(text: &str) -> Option<(String, Vec<String>)> {
+    let (name, rest) = backticked(text)?;
+    let rest = rest.strip_prefix(", ")?;
+    if rest.starts_with("there are no ") {
+        return Some((name.to_string(), Vec::new()));
+    }
+    let mut list = rest.strip_prefix("expected ")?;
+    list = list.strip_prefix("one of ").unwrap_or(list);
+    let names = list
+        .split(['`'])
+        .enumerate()
+        .filter(|(i, _)| i % 2 == 1)
+        .map(|(_, n)| n.to_string())
+        .collect();
+    Some((name.to_string(), names))
+}
+
+/// "`x` and the rest" -> ("x", " and the rest").
+fn backticked(text: &str) -> Option<(&str, &str)> {
+    let rest = text.strip_prefix('`')?;
+    let end = rest.find('`')?;
+    Some((&rest[..end], &rest[end + 1..]))
+}
+
+/// How many names are listed after a suggestion (a longer list is left to the docs).
+const SHORT_LIST: usize = 8;
+
+fn unknown(what: &str, name: &str, names: &[String], list_intro: &str) -> String {
+    let hint = did_you_mean(name, names);
+    if names.is_empty() {
+        format!("unknown {what} '{name}': none is expected here")
+    } else if !hint.is_empty() && names.len() > SHORT_LIST {
+        format!("unknown {what} '{name}'{hint}")
+    } else {
+        format!(
+            "unknown {what} '{name}'{}",
+            hint_and_list(name, names, list_intro)
+        )
+    }
+}
+
+/// serde's name of what a value should have been, in words.
+fn expected_words(expected: &str) -> String {
+    let words = match expected {
+        "f64" | "f32" | "a float" => "a number",
+        "u8" => "a whole number from 0 to 255",
+        "u16" => "a whole number from 0 to 65535",
+        "u32" | "u64" | "u128" | "usize" => "a whole number >= 0",
+        "i8" | "i16" | "i32" | "i64" | "i128" | "isize" => "a whole number",
+        "a boolean" => "true or false",
+        "a string" | "a borrowed string" | "a character" | "path string" => "text",
+        "a sequence" => "a list",
+        "a map" => "a mapping (key: value lines)",
+        "unit" => "no value",
+        _ if expected.starts_with("struct ")
+            || expected.starts_with("internally tagged enum ")
+            || expected.starts_with("a YAML mapping") =>
+        {
+            "a mapping (key: value lines)"
+        }
+        _ if expected.starts_with("enum ") => "a name",
+        _ => {
+            for head in ["an array of length ", "a tuple of size ", "tuple of "] {
+                if let Some(n) = expected.strip_prefix(head) {
+                    let n = n.trim_end_matches(" elements");
+                    return format!("a list of {}", count_items(n));
+                }
+            }
+            expected
+        }
+    };
+    words.to_string()
+}
+
+/// serde's description of the value found (`string "heavy"`, `integer `5``), in words.
+fn got_words(got: &str) -> String {
+    if let Some(s) = got.strip_prefix("string ") {
+        let s = s.trim_matches('"');
+        return if s.is_empty() {
+            "empty text".into()
+        } else {
+            format!("the text '{s}'")
+        };
+    }
+    for head in ["integer ", "floating point ", "boolean ", "character "] {
+        if let Some(v) = got.strip_prefix(head) {
+            return v.trim_matches('`').to_string();
+        }
+    }
+    match got {
+        "unit value" => "nothing (an empty value)".into(),
+        "sequence" => "a list".into(),
+        "map" => "a mapping".into(),
+        other => other.to_string(),
+    }
+}
+
+fn count_items(n: &str) -> String {
+    match n.trim() {
+        "1" => "1 item".into(),
+        n => format!("{n} items"),
     }
 }

@@ -41,6 +41,7 @@ use super::scenario::{
     check_simulation, environment_change, CommandsConfig, EnvironmentChange, InitialConfig, Mode,
     Scenario, ScenarioFile, SimulationConfig, VesselParts,
 };
+use super::text::{flow_list, hint_and_list};
 use super::vessel::VesselConfig;
 use super::ConfigError;
 use crate::model::environment::Environment;
@@ -118,8 +119,7 @@ impl AnyScenario {
     /// Read a scenario file: a fleet if it lists `vessels:`, else the single form.
     pub fn from_file(path: &Path) -> Result<AnyScenario, ConfigError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
+        let text = super::scenario::read_scenario_text(path)?;
         let base = path
             .parent()
             .map(Path::to_path_buf)
@@ -273,7 +273,10 @@ impl FleetScenario {
                     None => {
                         return Err(err(
                             &format!("timeline[{i}].vessel"),
-                            format!("no vessel named `{n}`; the fleet has {names:?}"),
+                            format!(
+                                "no vessel named '{n}'{}",
+                                hint_and_list(n, &names, "the fleet")
+                            ),
                         ))
                     }
                 },
@@ -281,7 +284,8 @@ impl FleetScenario {
                     return Err(err(
                         &format!("timeline[{i}]"),
                         format!(
-                            "commands, wrenches and faults act on one vessel: name it with `vessel:` (one of {names:?})"
+                            "commands, wrenches and faults act on one vessel: name it with `vessel:` (one of {})",
+                            flow_list(&names)
                         ),
                     ))
                 }

@@ -48,13 +48,10 @@ impl Range {
     }
 }
 
-/// A number as a person writes it: 1e200, not two hundred digits.
+/// A number as a person writes it: 1e200, not two hundred digits; 784.8, not
+/// 784.8000000000001.
 fn short(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
+    super::text::number(x)
 }
 
 const fn closed(lo: f64, hi: f64, unit: &'static str, source: &'static str) -> Range {

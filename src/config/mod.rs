@@ -10,6 +10,7 @@ pub mod rao_files;
 pub mod ros;
 pub mod scenario;
 pub mod sensors;
+pub mod text;
 pub mod vessel;
 
 pub use error::ConfigError;

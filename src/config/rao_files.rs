@@ -233,7 +233,10 @@ pub fn load_vessel_raos_with_text(
         if p && !used.contains(&k) {
             return Err(at(
                 k,
-                format!("`{k}` is not a key of format `{fmt_name}` (its keys: {used:?})"),
+                format!(
+                    "`{k}` is not a key of format `{fmt_name}` (its keys: {})",
+                    crate::config::text::flow_list(&used)
+                ),
             ));
         }
     }

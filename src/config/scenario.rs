@@ -51,6 +51,7 @@ use super::sensors::{
     build_sensors, MagneticFieldConfig, OriginConfig, PlacedFault, SensorFaultConfig, SensorSetup,
     Source as SensorSource, WorldParameters,
 };
+use super::text::{closest, hint_and_list, nearby_file};
 use super::vessel::{LoadedVessel, VesselConfig, CATALOGUE};
 use super::ConfigError;
 use crate::model::environment::rao::VesselRaos;
@@ -386,8 +387,7 @@ pub struct Scenario {
 impl Scenario {
     pub fn from_file(path: &Path) -> Result<Scenario, ConfigError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::new(&origin, None, "", format!("cannot read: {e}")))?;
+        let text = read_scenario_text(path)?;
         let base = path
             .parent()
             .map(Path::to_path_buf)
@@ -490,7 +490,10 @@ impl Scenario {
             names.iter().position(|n| n == name).ok_or_else(|| {
                 err(
                     path,
-                    format!("no thruster named `{name}`; the vessel has {names:?}"),
+                    format!(
+                        "no thruster named '{name}'{}",
+                        hint_and_list(name, &names, "the vessel's thrusters")
+                    ),
                 )
             })
         };
@@ -568,7 +571,10 @@ impl Scenario {
             fin_names.iter().position(|n| n == name).ok_or_else(|| {
                 err(
                     path,
-                    format!("no fin named `{name}`; the vessel has {fin_names:?}"),
+                    format!(
+                        "no fin named '{name}'{}",
+                        hint_and_list(name, &fin_names, "the vessel's fins")
+                    ),
                 )
             })
         };
@@ -952,6 +958,23 @@ impl Scenario {
     }
 }
 
+/// A scenario file's text; a file that is not there is named with the file or the
+/// embedded `default` it may have been meant to be.
+pub fn read_scenario_text(path: &Path) -> Result<String, ConfigError> {
+    std::fs::read_to_string(path).map_err(|e| {
+        let mut msg = format!("cannot read: {e}");
+        if e.kind() == std::io::ErrorKind::NotFound {
+            let as_name = path.to_str().filter(|s| !s.contains(['/', '.']));
+            if let Some(near) = nearby_file(path) {
+                msg.push_str(&format!("; did you mean '{}'?", near.display()));
+            } else if as_name.is_some_and(|s| closest(s, &["default"]).is_some()) {
+                msg.push_str("; did you mean 'default' (the embedded default scenario)?");
+            }
+        }
+        ConfigError::new(&path.display().to_string(), None, "", msg)
+    })
+}
+
 /// Resolves a command by actuator name and checks its value: (index, value).
 type NamedValue<'a> = &'a dyn Fn(&str, &str, f64) -> Result<(usize, f64), ConfigError>;
 
@@ -979,8 +1002,15 @@ fn resolve_vessel(
         text,
         key_path,
         format!(
-            "`{s}` is neither a catalogue vessel ({names:?}) nor a file ({} not found)",
-            path.display()
+            "'{s}' is neither a catalogue vessel nor a file ({} not found){}",
+            path.display(),
+            match nearby_file(&path) {
+                Some(near) if looks_like_path => format!(
+                    "; did you mean '{}'?",
+                    near.strip_prefix(base_dir).unwrap_or(&near).display()
+                ),
+                _ => hint_and_list(s, &names, "the catalogue"),
+            }
         ),
     ))
 }
@@ -1059,7 +1089,7 @@ pub(crate) fn environment_change(
                 p,
                 format!(
                     "environment after this event, at `{path}`: {}",
-                    er.into_inner()
+                    super::error::plain(&er.into_inner().to_string())
                 ),
             )
         })?;

@@ -44,6 +44,7 @@
 use serde::Deserialize;
 
 use super::error::{join_path, ConfigError};
+use super::text::{did_you_mean, hint_and_list};
 use super::vessel::LoadedVessel;
 use crate::model::kinematics::rotation_zyx;
 use crate::model::sensors::dvl::DvlParameters;
@@ -396,7 +397,7 @@ pub fn build_sensors(
                 Some(i) => msg[..i].to_string(),
                 None => msg,
             };
-            err(&path, msg)
+            err(&path, super::error::plain(&msg))
         })?;
         if !cfg.enabled {
             continue;
@@ -426,7 +427,11 @@ pub fn build_sensors(
             let names: Vec<&str> = merged_names(&merged);
             return Err(ferr(
                 "sensor",
-                format!("no sensor named `{}`; the scenario has {names:?}", f.sensor),
+                format!(
+                    "no sensor named '{}'{}",
+                    f.sensor,
+                    hint_and_list(&f.sensor, &names, "the scenario's sensors")
+                ),
             ));
         };
         if !(f.duration_s.is_finite() && f.duration_s > 0.0) {
@@ -500,8 +505,9 @@ fn build_one(
         return Err(err(
             "type",
             format!(
-                "unknown sensor type `{}`; expected one of {}",
+                "unknown sensor type `{}`{}; expected one of {}",
                 c.kind,
+                did_you_mean(&c.kind, SENSOR_TYPES),
                 SENSOR_TYPES.join(", ")
             ),
         ));

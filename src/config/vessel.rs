@@ -69,6 +69,7 @@ use super::environment::{VesselCurrentLoadConfig, VesselWindConfig};
 use super::error::{join_path, parse_value, parse_yaml};
 use super::limits::{self as lim, Range};
 use super::rao_files::VesselWaveConfig;
+use super::text::numbers;
 use super::ConfigError;
 use crate::model::fins::Fin;
 use crate::model::thrusters::{AdvanceSpeed, Orientation, Propeller, ThrustCurve, Thruster};
@@ -553,7 +554,10 @@ impl VesselConfig {
             if v.iter().all(|x| x.is_finite()) {
                 Ok(Vector3::new(v[0], v[1], v[2]))
             } else {
-                Err(err(path, format!("expected 3 finite numbers, got {v:?}")))
+                Err(err(
+                    path,
+                    format!("expected 3 finite numbers, got {}", numbers(&v)),
+                ))
             }
         };
         let within = |path: &str, v: f64, range: &Range| -> Result<f64, ConfigError> {
@@ -679,7 +683,7 @@ impl VesselConfig {
                 if q.iter().any(|x| !x.is_finite() || *x < 0.0) {
                     return Err(err(
                         "damping.quadratic_diagonal",
-                        format!("expected 6 finite numbers >= 0, got {q:?}"),
+                        format!("expected 6 finite numbers >= 0, got {}", numbers(&q)),
                     ));
                 }
                 Vector6::from_column_slice(&q)
@@ -954,7 +958,7 @@ impl VesselConfig {
                         Some(v) => {
                             return Err(err(
                                 &format!("{p}.azimuth.range_deg"),
-                                format!("expected [min, max] with min < max, both in [-720, 720] deg, got {v:?}"),
+                                format!("expected [min, max] with min < max, both in [-720, 720] deg, got {}", numbers(&v)),
                             ))
                         }
                         None => None,
@@ -1275,7 +1279,7 @@ fn finite_all(v: &[f64]) -> Result<(), String> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(format!("expected finite numbers, got {v:?}"))
+        Err(format!("expected finite numbers, got {}", numbers(v)))
     }
 }
 

@@ -13,6 +13,7 @@ use super::commands::CommandLimits;
 use super::host::{FinInfo, SimHost, ThrusterInfo, WaveSurface};
 use crate::config::environment::{EnvironmentConfig, ParameterValue as EnvParam};
 use crate::config::scenario::Scenario;
+use crate::config::text::{closest, did_you_mean};
 use crate::io::timeline::Timeline;
 use crate::model::sensors::SensorSuite;
 use crate::model::simulator::{Commands, SimError, Simulator, State, StepOutput};
@@ -350,8 +351,15 @@ pub(crate) fn environment_changes(
     let mut changes = Vec::with_capacity(list.len());
     for (name, value) in list {
         if !name.starts_with("environment.") {
+            // A misspelt section name: the same name under `environment.`.
+            let meant = match name.split_once('.') {
+                Some((head, rest)) if closest(head, &["environment"]).is_some() => {
+                    format!("; did you mean 'environment.{rest}'?")
+                }
+                _ => did_you_mean(name, &["use_sim_time"]),
+            };
             return Err(format!(
-                "unknown parameter '{name}': this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
+                "unknown parameter '{name}'{meant}: this node's parameters are use_sim_time and environment.* (see `ros2 param list`)"
             ));
         }
         let v = match value {

@@ -274,8 +274,8 @@ impl Parser<'_> {
                     self.ops.push(Op::Const(std::f64::consts::PI));
                 } else {
                     return Err(format!(
-                        "at character {at}: no column `{name}`; the columns are {}",
-                        self.columns.join(", ")
+                        "at character {at}: no column `{name}`{}",
+                        crate::config::text::hint_and_list(&name, self.columns, "the columns")
                     ));
                 }
                 Ok(())

@@ -314,8 +314,9 @@ impl Sweep {
                 return Err(err(
                     &[name],
                     format!(
-                        "unknown key `{}`; expected one of {}",
+                        "unknown key `{}`{}; expected one of {}",
                         cell(k),
+                        crate::config::text::did_you_mean(name, &TOP_KEYS),
                         TOP_KEYS.join(", ")
                     ),
                 ));
@@ -336,9 +337,17 @@ impl Sweep {
             Some(Value::String(s)) => {
                 let path = dir.join(s);
                 let text = std::fs::read_to_string(&path).map_err(|e| {
+                    let near = crate::config::text::nearby_file(&path)
+                        .map(|n| {
+                            format!(
+                                "; did you mean '{}'?",
+                                n.strip_prefix(dir).unwrap_or(&n).display()
+                            )
+                        })
+                        .unwrap_or_default();
                     err(
                         &["scenario"],
-                        format!("cannot read {}: {e}", path.display()),
+                        format!("cannot read {}: {e}{near}", path.display()),
                     )
                 })?;
                 BaseScenario {

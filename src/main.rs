@@ -118,7 +118,7 @@ fn run_or_check(argv: &[String], check: bool) -> i32 {
         println!("ok");
         return 0;
     }
-    eprintln!("{}", loaded.summary);
+    eprintln!("{}\n{}", loaded.summary, loaded.banner);
     let host = match vessel_sim::io::sweep::record::host(loaded.host, csv.as_deref()) {
         Ok(h) => h,
         Err(e) => {

@@ -1,14 +1,16 @@
 //! From a scenario file (or the embedded default) and the ROS arguments to a node ready
-//! to run: the simulator host, the node settings, and a summary for `check`.
+//! to run: the simulator host, the node settings, the summary `check` prints and the
+//! banner `run` adds.
 
 use std::path::Path;
 use std::time::Duration;
 
-use super::args::{resolve_params, RosArgs};
+use super::args::RosArgs;
 use super::fleet_host::FleetHost;
 use super::host::SimHost;
 use super::plan::{FrameIds, Mode, NodeSettings, Plan};
 use super::sim_host::ScenarioHost;
+use super::summary;
 use super::topics::Names;
 use super::vessel::VesselPlan;
 use crate::config::fleet::FleetScenario;
@@ -20,7 +22,10 @@ use crate::config::ConfigError;
 pub struct Loaded {
     pub host: ScenarioHost,
     pub settings: NodeSettings,
+    /// What `check` prints.
     pub summary: String,
+    /// What `run` adds to it: the node, its topics, and what to type next.
+    pub banner: String,
 }
 
 /// The node's settings from a scenario's `simulation` and `ros` sections.
@@ -57,70 +62,35 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     let settings = node_settings(sim, &scenario.ros, args);
     let plan = Plan::new(&settings)
         .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;
-    let names = scenario.thruster_names();
-    let fins = scenario.vessel.fin_names();
-    let summary = format!(
-        "scenario {}\n  vessel: {} with {} thruster(s) [{}]{}\n  simulation: {:?} at {} Hz ({} substep(s)), seed {}, {}, {} timeline event(s)\n  {}",
-        scenario.origin,
-        scenario.vessel_name(),
-        names.len(),
-        names.join(", "),
-        if fins.is_empty() {
-            String::new()
-        } else {
-            format!(" and {} fin(s) [{}]", fins.len(), fins.join(", "))
-        },
-        sim.mode,
-        sim.rate_hz,
-        sim.substeps,
-        sim.seed,
-        match sim.duration_s {
-            Some(d) => format!("for {d} s"),
-            None => "until stopped".into(),
-        },
-        scenario.timeline.len(),
-        plan.describe()
-    );
-    let sensors: Vec<String> = scenario
-        .sensors
-        .specs
-        .iter()
-        .zip(&scenario.sensors.topics)
-        .map(|(s, topic)| {
-            format!(
-                "{} ({}, {} Hz, {topic})",
-                s.name,
-                s.parameters.type_name(),
-                sim.rate_hz * sim.substeps.max(1) as f64 / s.steps_per_sample as f64
-            )
-        })
-        .collect();
-    let summary = if sensors.is_empty() {
-        summary
-    } else {
-        format!("{summary}\n  sensors: {}", sensors.join(", "))
-    };
-    let origin = scenario.origin.clone();
-    let mut host = ScenarioHost::new(scenario)?;
-    // `-p` and `--params-file` values are applied (and so validated) here, before any DDS
-    // participant exists: a bad one refuses to start with nothing on the network.
     let refused = |m: String| ConfigError::new("--ros-args", None, "", m);
-    for (name, value) in resolve_params(
+    let overrides = summary::overrides(
         &settings.args.params,
         &plan.names.fully_qualified(),
         &plan.names.node_name,
     )
-    .map_err(refused)?
-    {
-        if name != "use_sim_time" {
-            host.set_parameter(&name, &value)
-                .map_err(|e| refused(format!("-p {name} (scenario {origin}): {e}")))?;
+    .map_err(refused)?;
+    let summary = summary::single(&scenario, &plan, &settings, &overrides);
+    let banner = summary::banner(
+        &plan,
+        &[(&plan.names, &scenario)],
+        path.map_or("default".into(), |p| p.display().to_string())
+            .as_str(),
+    );
+    let origin = scenario.origin.clone();
+    let mut host = ScenarioHost::new(scenario)?;
+    // `-p` and `--params-file` values are applied (and so validated) here, before any DDS
+    // participant exists: a bad one refuses to start with nothing on the network.
+    for o in &overrides {
+        if o.name != "use_sim_time" {
+            host.set_parameter(&o.name, &o.value)
+                .map_err(|e| refused(format!("-p {} (scenario {origin}): {e}", o.name)))?;
         }
     }
     Ok(Loaded {
         host,
         settings,
         summary,
+        banner,
     })
 }
 
@@ -130,7 +100,10 @@ pub struct LoadedFleet {
     pub settings: NodeSettings,
     /// Each vessel's namespace, frames and lockstep, in the scenario's order.
     pub crafts: Vec<VesselPlan>,
+    /// What `check` prints.
     pub summary: String,
+    /// What `run` adds to it: the node, each craft's topics, and what to type next.
+    pub banner: String,
 }
 
 /// Whether `path` is a fleet scenario (it lists `vessels:`); false if it cannot be read
@@ -160,57 +133,31 @@ pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError
             lockstep: lockstep && m.lockstep,
         })
         .collect();
-    let sim = &fleet.simulation;
-    let vessels: Vec<String> = fleet
-        .members
-        .iter()
-        .zip(&crafts)
-        .map(|(m, c)| {
-            format!(
-                "{} ({}, {} thruster(s), topics in {}, frames {}{}{})",
-                m.name,
-                m.scenario.vessel_name(),
-                m.scenario.thruster_names().len(),
-                c.names.namespace,
-                c.frames.body,
-                if c.lockstep { ", lockstep" } else { "" },
-                if m.scenario.sensors.specs.is_empty() {
-                    String::new()
-                } else {
-                    format!(", {} sensor(s)", m.scenario.sensors.specs.len())
-                }
-            )
-        })
-        .collect();
-    let summary = format!(
-        "fleet scenario {}\n  vessels: {}\n  simulation: {:?} at {} Hz ({} substep(s)), seed {}, {}, {} environment event(s)\n  {}",
-        fleet.origin,
-        vessels.join("; "),
-        sim.mode,
-        sim.rate_hz,
-        sim.substeps,
-        sim.seed,
-        match sim.duration_s {
-            Some(d) => format!("for {d} s"),
-            None => "until stopped".into(),
-        },
-        fleet.environment_timeline.len(),
-        plan.describe()
-    );
-    let origin = fleet.origin.clone();
-    let mut host = FleetHost::new(fleet)?;
     let refused = |m: String| ConfigError::new("--ros-args", None, "", m);
-    for (name, value) in resolve_params(
+    let overrides = summary::overrides(
         &settings.args.params,
         &plan.names.fully_qualified(),
         &plan.names.node_name,
     )
-    .map_err(refused)?
-    {
-        if name != "use_sim_time" {
+    .map_err(refused)?;
+    let summary = summary::fleet(&fleet, &crafts, &plan, &settings, &overrides);
+    let banner = summary::banner(
+        &plan,
+        &fleet
+            .members
+            .iter()
+            .zip(&crafts)
+            .map(|(m, c)| (&c.names, &m.scenario))
+            .collect::<Vec<_>>(),
+        &path.display().to_string(),
+    );
+    let origin = fleet.origin.clone();
+    let mut host = FleetHost::new(fleet)?;
+    for o in &overrides {
+        if o.name != "use_sim_time" {
             use super::host::WorldHost;
-            host.set_parameter(&name, &value)
-                .map_err(|e| refused(format!("-p {name} (scenario {origin}): {e}")))?;
+            host.set_parameter(&o.name, &o.value)
+                .map_err(|e| refused(format!("-p {} (scenario {origin}): {e}", o.name)))?;
         }
     }
     Ok(LoadedFleet {
@@ -218,6 +165,7 @@ pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError
         settings,
         crafts,
         summary,
+        banner,
     })
 }
 
@@ -239,7 +187,7 @@ pub fn run_fleet(path: &Path, args: RosArgs, check: bool, csv: bool) -> i32 {
         println!("ok");
         return 0;
     }
-    eprintln!("{}", loaded.summary);
+    eprintln!("{}\n{}", loaded.summary, loaded.banner);
     match super::node::run_world(Box::new(loaded.host), loaded.settings, loaded.crafts) {
         Ok(()) => 0,
         Err(e) => {

@@ -21,6 +21,7 @@ pub mod services;
 pub mod sim_host;
 pub mod status;
 pub mod subscriptions;
+pub mod summary;
 pub mod tick_loop;
 pub mod tick_messages;
 pub mod topics;

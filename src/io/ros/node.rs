@@ -16,7 +16,6 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{mpsc, Arc, Mutex};
 use std::time::Duration;
 
-use log::info;
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::{Context, NodeName, NodeOptions};
 
@@ -82,7 +81,6 @@ pub fn run_world(
         )
         .map_err(|e| format!("node: {e:?}"))?;
     super::rosout::attach(node.logging_handle());
-    info!("{}", plan.describe());
 
     let lossless = !matches!(settings.mode, Mode::Paced { .. });
     let qos = ros_default(if lossless {

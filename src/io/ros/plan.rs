@@ -179,19 +179,23 @@ impl Plan {
         })
     }
 
+    /// The node, its DDS domain and discovery, service framing and publication rate (each
+    /// craft's frames are its own: see `summary`).
     pub fn describe(&self) -> String {
         format!(
-            "node {} on DDS domain {} ({}), frames {} -> {}, services framed for {}, state published every {} tick(s)",
+            "node {} on DDS domain {} ({}), services framed for {}, state published every {}",
             self.names.fully_qualified(),
             self.domain_id,
-            if self.localhost_only { "discovery on localhost only" } else { "discovery on the subnet" },
-            self.frames.world,
-            self.frames.body,
+            if self.localhost_only {
+                "discovery on localhost only"
+            } else {
+                "discovery on the subnet"
+            },
             match self.mapping {
                 ServiceMapping::Cyclone => "Cyclone DDS (rmw_cyclonedds_cpp)",
                 _ => "Fast DDS (rmw_fastrtps_cpp)",
             },
-            self.publish_every
+            crate::config::text::count(self.publish_every as usize, "tick")
         )
     }
 }

@@ -433,40 +433,6 @@ pub fn locate_line(text: &str, key_path: &str) -> Option<usize> {
     found.map(|l| l + 1)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const YAML: &str = "\
-name: otter
-# comment
-rigid_body:
-  mass_kg: 55.0
-  inertia:
-    about: cg
-thrusters:
-  - name: port
-    k_ahead: 0.01
-  - name: starboard
-    k_ahead: -1.0
-";
-
-    #[test]
-    fn finds_nested_keys_and_list_items() {
-        assert_eq!(locate_line(YAML, "name"), Some(1));
-        assert_eq!(locate_line(YAML, "rigid_body.mass_kg"), Some(4));
-        assert_eq!(locate_line(YAML, "rigid_body.inertia.about"), Some(6));
-        assert_eq!(locate_line(YAML, "thrusters[1].k_ahead"), Some(11));
-        assert_eq!(locate_line(YAML, "thrusters[0].name"), Some(8));
-        // Missing leaf: the deepest part found.
-        assert_eq!(locate_line(YAML, "rigid_body.missing"), Some(3));
-        assert_eq!(
-            ConfigError::at("v.yaml", YAML, "thrusters[1].k_ahead", "must be > 0").to_string(),
-            "v.yaml:11: thrusters[1].k_ahead: must be > 0"
-        );
-    }
-}
-
 /// serde's message in words a user of a YAML file knows: keys and values rather than
 /// fields and variants, "a number" rather than "f64", a suggestion where a name is close
 /// to one of those expected. Messages of our own pass through unchanged.
@@ -623,5 +589,39 @@ fn count_items(n: &str) -> String {
     match n.trim() {
         "1" => "1 item".into(),
         n => format!("{n} items"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const YAML: &str = "\
+name: otter
+# comment
+rigid_body:
+  mass_kg: 55.0
+  inertia:
+    about: cg
+thrusters:
+  - name: port
+    k_ahead: 0.01
+  - name: starboard
+    k_ahead: -1.0
+";
+
+    #[test]
+    fn finds_nested_keys_and_list_items() {
+        assert_eq!(locate_line(YAML, "name"), Some(1));
+        assert_eq!(locate_line(YAML, "rigid_body.mass_kg"), Some(4));
+        assert_eq!(locate_line(YAML, "rigid_body.inertia.about"), Some(6));
+        assert_eq!(locate_line(YAML, "thrusters[1].k_ahead"), Some(11));
+        assert_eq!(locate_line(YAML, "thrusters[0].name"), Some(8));
+        // Missing leaf: the deepest part found.
+        assert_eq!(locate_line(YAML, "rigid_body.missing"), Some(3));
+        assert_eq!(
+            ConfigError::at("v.yaml", YAML, "thrusters[1].k_ahead", "must be > 0").to_string(),
+            "v.yaml:11: thrusters[1].k_ahead: must be > 0"
+        );
     }
 }

@@ -235,7 +235,7 @@ pub fn load_vessel_raos_with_text(
                 k,
                 format!(
                     "`{k}` is not a key of format `{fmt_name}` (its keys: {})",
-                    crate::config::text::flow_list(&used)
+                    crate::config::text::flow_list(used)
                 ),
             ));
         }

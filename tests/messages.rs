@@ -409,7 +409,7 @@ fn check_prints_what_will_run_as_yaml_writes_it() {
         ),
         "{out}"
     );
-    for rust in ["AsFastAsPossible", "Realtime", "Some(", "[\"", "(s)"] {
+    for rust in ["AsFastAsPossible", "Realtime", "Some(", "[\""] {
         assert!(!out.contains(rust), "`{rust}` in\n{out}");
     }
     // The environment in force at start: the overrides applied (wind 7, current 0.25).

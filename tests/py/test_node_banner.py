@@ -26,7 +26,8 @@ def test_start_banner_names_the_node_its_topics_and_the_next_commands(tmp_path):
         assert odom == "/boat/odom"
         reader = node.peer.reader(odom, rt.Odometry)
         Peer.wait_matched(reader)
-        assert len(Peer.take_until(reader, count=2)) == 2
+        got = Peer.take_until(reader, count=2)
+        assert len(got) >= 2 and got[-1].child_frame_id == "boat/base_link"
         # The rclpy example it names is there and takes the namespace.
         example = re.search(r"python3 (examples/\S+) --ros-args -r __ns:=/boat -p use_sim_time:=true", log)
         assert example and (REPO / example.group(1)).is_file(), log

@@ -39,6 +39,8 @@ fn node_settings(sim: &SimulationConfig, ros: &RosConfig, args: RosArgs) -> Node
         ScenarioMode::Paused => Mode::Paused,
         ScenarioMode::Lockstep => Mode::Lockstep {
             timeout: Duration::from_secs_f64(sim.lockstep_timeout_s),
+            start_timeout: Duration::from_secs_f64(sim.lockstep_start_timeout_s),
+            start_action: sim.lockstep_start_timeout_action,
         },
     };
     NodeSettings {
@@ -59,6 +61,9 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
     };
     scenario.ros.validate(&scenario.origin, &scenario.text)?;
     let sim = &scenario.simulation;
+    let rate = scenario
+        .ros
+        .publish_rate(sim.rate_hz, &scenario.origin, &scenario.text)?;
     let settings = node_settings(sim, &scenario.ros, args);
     let plan = Plan::new(&settings)
         .map_err(|m| ConfigError::at(&scenario.origin, &scenario.text, "ros", m))?;
@@ -69,7 +74,11 @@ pub fn load(path: Option<&Path>, args: RosArgs) -> Result<Loaded, ConfigError> {
         &plan.names.node_name,
     )
     .map_err(refused)?;
-    let summary = summary::single(&scenario, &plan, &settings, &overrides);
+    let summary = format!(
+        "{}\n  {}",
+        summary::single(&scenario, &plan, &settings, &overrides),
+        rate.describe(sim.rate_hz)
+    );
     let banner = summary::banner(
         &plan,
         &[(&plan.names, &scenario)],
@@ -119,6 +128,9 @@ pub fn is_fleet(path: &Path) -> bool {
 pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError> {
     let fleet = FleetScenario::from_file(path)?;
     fleet.ros.validate(&fleet.origin, &fleet.text)?;
+    let rate = fleet
+        .ros
+        .publish_rate(fleet.simulation.rate_hz, &fleet.origin, &fleet.text)?;
     let settings = node_settings(&fleet.simulation, &fleet.ros, args);
     let plan =
         Plan::new(&settings).map_err(|m| ConfigError::at(&fleet.origin, &fleet.text, "ros", m))?;
@@ -140,7 +152,11 @@ pub fn load_fleet(path: &Path, args: RosArgs) -> Result<LoadedFleet, ConfigError
         &plan.names.node_name,
     )
     .map_err(refused)?;
-    let summary = summary::fleet(&fleet, &crafts, &plan, &settings, &overrides);
+    let summary = format!(
+        "{}\n  {}",
+        summary::fleet(&fleet, &crafts, &plan, &settings, &overrides),
+        rate.describe(fleet.simulation.rate_hz)
+    );
     let banner = summary::banner(
         &plan,
         &fleet

@@ -8,7 +8,10 @@ use ros2_client::ServiceMapping;
 
 use super::args::RosArgs;
 use super::topics::Names;
-use crate::config::ros::{DiscoveryRange, FrameConvention, RosConfig, ServiceMappingChoice};
+use crate::config::ros::{
+    DiscoveryRange, FrameConvention, PublishRate, RosConfig, ServiceMappingChoice,
+};
+use crate::config::scenario::StartTimeoutAction;
 
 /// How the loop paces ticks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,8 +24,12 @@ pub enum Mode {
     /// Starts paused; `~/step` advances, `~/pause false` resumes in real time.
     Paused,
     /// Publish tick k, wait (up to `timeout`) for a command stamped >= tick k, integrate.
+    /// Tick 0 is offered until every controller answered it, for up to `start_timeout`
+    /// (wall time); then `start_action`.
     Lockstep {
         timeout: Duration,
+        start_timeout: Duration,
+        start_action: StartTimeoutAction,
     },
 }
 
@@ -59,6 +66,8 @@ pub struct Plan {
     pub frames: FrameIds,
     pub mapping: ServiceMapping,
     pub publish_every: u64,
+    /// The state topics' rate (`publish_every` ticks), set or chosen.
+    pub publish_rate: PublishRate,
 }
 
 #[derive(Clone, Debug)]
@@ -161,29 +170,24 @@ impl Plan {
                 _ => ServiceMapping::Enhanced,
             },
         };
-        let ratio = s.rate_hz / s.ros.publish_rate_hz;
-        let publish_every = ratio.round() as u64;
-        if publish_every < 1 || (ratio - ratio.round()).abs() > 1e-9 {
-            return Err(format!(
-                "ros.publish_rate_hz = {} must divide simulation.rate_hz = {} (a whole number of ticks per publication)",
-                s.ros.publish_rate_hz, s.rate_hz
-            ));
-        }
+        let publish_rate = PublishRate::new(s.rate_hz, s.ros.publish_rate_hz)
+            .map_err(|m| format!("ros.publish_rate_hz: {m}"))?;
         Ok(Self {
             domain_id,
             localhost_only,
             names,
             frames,
             mapping,
-            publish_every,
+            publish_every: publish_rate.every,
+            publish_rate,
         })
     }
 
-    /// The node, its DDS domain and discovery, service framing and publication rate (each
-    /// craft's frames are its own: see `summary`).
+    /// The node, its DDS domain and discovery, and service framing (each craft's frames are
+    /// its own, and the publish rate has a line of its own: see `summary`).
     pub fn describe(&self) -> String {
         format!(
-            "node {} on DDS domain {} ({}), services framed for {}, state published every {}",
+            "node {} on DDS domain {} ({}), services framed for {}",
             self.names.fully_qualified(),
             self.domain_id,
             if self.localhost_only {
@@ -195,7 +199,6 @@ impl Plan {
                 ServiceMapping::Cyclone => "Cyclone DDS (rmw_cyclonedds_cpp)",
                 _ => "Fast DDS (rmw_fastrtps_cpp)",
             },
-            crate::config::text::count(self.publish_every as usize, "tick")
         )
     }
 }

@@ -246,7 +246,8 @@ fn vessel(s: &Scenario) -> String {
 /// tau; ROS commands are saturated to the same limits.
 fn commands(s: &Scenario, indent: &str) -> Vec<String> {
     let c = &s.commands;
-    // Limits come from the vessel's data (speeds from a power, say): six digits.
+    // Limits come from the vessel's data (speeds from a power, say), and commands are often
+    // set to them: six digits for both.
     let limit = |x: f64| rounded(x, 6);
     let mut out = vec![format!(
         "{indent}commands: held until the timeline or ROS changes them, within the limits ROS commands are saturated to"
@@ -256,13 +257,13 @@ fn commands(s: &Scenario, indent: &str) -> Vec<String> {
         let mut line = format!(
             "{indent}  thruster {}: {} rad/s (limits [{}, {}] rad/s)",
             t.name,
-            number(speed),
+            limit(speed),
             limit(t.speed_min),
             limit(t.speed_max)
         );
         if let Orientation::Azimuth { range_rad, .. } = t.orientation {
             let angle = c.thruster_angle_deg.get(&t.name).copied().unwrap_or(0.0);
-            line.push_str(&format!(", azimuth {} deg", number(angle)));
+            line.push_str(&format!(", azimuth {} deg", limit(angle)));
             match range_rad {
                 Some((lo, hi)) => line.push_str(&format!(
                     " (range [{}, {}] deg)",
@@ -279,7 +280,7 @@ fn commands(s: &Scenario, indent: &str) -> Vec<String> {
         out.push(format!(
             "{indent}  fin {}: {} deg (limits [-{max}, {max}] deg)",
             f.name,
-            number(angle),
+            limit(angle),
             max = limit(f.max_angle_rad.to_degrees())
         ));
     }

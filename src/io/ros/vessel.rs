@@ -131,6 +131,8 @@ pub struct VesselInlets {
     pub watchdog: Watchdog,
     pub lockstep: bool,
     pub lockstep_timeouts: u64,
+    /// Its command and state topics, for what a lockstep wait says.
+    pub topics: super::lockstep_wait::CraftTopics,
     /// Ticks whose step failed for this craft.
     pub faults: u64,
     /// Sensor samples waiting out their latency.
@@ -175,6 +177,8 @@ pub struct EndpointSettings<'a> {
     pub qos: &'a QosProfile,
     pub sub_qos: &'a QosProfile,
     pub publish_every: u64,
+    /// The state topics' rate, Hz (`publish_every` ticks).
+    pub publish_rate_hz: f64,
 }
 
 /// The endpoints of craft `i` of `host`.
@@ -245,7 +249,7 @@ pub fn create(
             thrusters.clone(),
         ),
         s.ros.markers_rate_hz,
-        s.ros.publish_rate_hz,
+        s.publish_rate_hz,
         s.publish_every,
     )?;
     let (marker_feed, marker_thread) = match markers {
@@ -259,6 +263,14 @@ pub fn create(
         node, runtime, names, s.sub_qos, &shared, &frames, host, i,
     )?;
 
+    let topics = super::lockstep_wait::CraftTopics::new(
+        names,
+        &thrusters
+            .iter()
+            .map(|t| (t.name.clone(), t.azimuth))
+            .collect::<Vec<_>>(),
+        &fins.iter().map(|f| f.name.clone()).collect::<Vec<_>>(),
+    );
     let messages = TickMessages::new(
         frames,
         plan.frames.clone(),
@@ -289,6 +301,7 @@ pub fn create(
             watchdog: Watchdog::new(s.ros.command_timeout_s),
             lockstep: plan.lockstep,
             lockstep_timeouts: 0,
+            topics,
             faults: 0,
             sensor_delay,
             markers: marker_feed,

@@ -183,19 +183,22 @@ impl Plan {
         })
     }
 
+    /// The node, its DDS domain and discovery, and service framing (each craft's frames are
+    /// its own, and the publish rate has a line of its own: see `summary`).
     pub fn describe(&self) -> String {
         format!(
-            "node {} on DDS domain {} ({}), frames {} -> {}, services framed for {}, state published every {} tick(s)",
+            "node {} on DDS domain {} ({}), services framed for {}",
             self.names.fully_qualified(),
             self.domain_id,
-            if self.localhost_only { "discovery on localhost only" } else { "discovery on the subnet" },
-            self.frames.world,
-            self.frames.body,
+            if self.localhost_only {
+                "discovery on localhost only"
+            } else {
+                "discovery on the subnet"
+            },
             match self.mapping {
                 ServiceMapping::Cyclone => "Cyclone DDS (rmw_cyclonedds_cpp)",
                 _ => "Fast DDS (rmw_fastrtps_cpp)",
             },
-            self.publish_every
         )
     }
 }

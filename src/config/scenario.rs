@@ -15,6 +15,7 @@
 //! ros: {...}                     # config::ros::RosConfig
 //! vessel: otter                  # a catalogue name, a path (from this file's folder), or a mapping
 //! initial:
+//!   at_equilibrium: true         # heave (surface craft), roll, pitch from the restoring model
 //!   eta: {north_m: 0, east_m: 0, down_m: 0, roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
 //!   nu: {u_mps: 0, v_mps: 0, w_mps: 0, p_deg_s: 0, q_deg_s: 0, r_deg_s: 0}
 //!   thruster_speed: {port: 0}    # initial shaft speeds, rad/s
@@ -166,10 +167,32 @@ pub struct NuConfig {
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
+    /// Start where the vessel's restoring model balances (`Vessel::equilibrium`): heave
+    /// (surface craft), roll and pitch found from the given values, which they replace;
+    /// north, east, yaw and nu as given. Default false: eta exactly as given.
+    pub at_equilibrium: bool,
     pub eta: EtaConfig,
     pub nu: NuConfig,
     /// Initial shaft speeds by thruster name, rad/s.
     pub thruster_speed: BTreeMap<String, f64>,
+    /// eta (SI, rad) at the equilibrium, found when the scenario is read.
+    #[serde(skip)]
+    pub equilibrium_eta: Option<Vector6>,
+}
+
+impl InitialConfig {
+    /// `eta` in SI units and radians.
+    pub fn eta_si(&self) -> Vector6 {
+        let e = &self.eta;
+        Vector6::new(
+            e.north_m,
+            e.east_m,
+            e.down_m,
+            e.roll_deg.to_radians(),
+            e.pitch_deg.to_radians(),
+            e.yaw_deg.to_radians(),
+        )
+    }
 }
 
 /// A generalized force at the config boundary, BODY at CO.
@@ -518,6 +541,23 @@ impl Scenario {
                 "expected |pitch| < 90 deg (zyx Euler angles)".into(),
             ));
         }
+        let mut initial = parts.initial.clone();
+        if initial.at_equilibrium {
+            let found = vessel
+                .vessel
+                .equilibrium(&initial.eta_si())
+                .map_err(|m| err(&key("initial.at_equilibrium"), m))?;
+            if found[4].abs() >= 0.5 * std::f64::consts::PI {
+                return Err(err(
+                    &key("initial.at_equilibrium"),
+                    format!(
+                        "the restoring model balances at pitch {:.1} deg, beyond zyx Euler angles",
+                        found[4].to_degrees()
+                    ),
+                ));
+            }
+            initial.equilibrium_eta = Some(found);
+        }
         // A shaft speed command beyond its thruster's range is saturated to it (as a ROS
         // command is), but must be a shaft speed at all.
         let speed = |path: &str, name: &str, v: f64| -> Result<(usize, f64), ConfigError> {
@@ -718,7 +758,7 @@ impl Scenario {
             simulation: file.simulation.clone(),
             ros: file.ros.clone(),
             vessel,
-            initial: parts.initial,
+            initial,
             environment,
             commands: parts.commands,
             timeline,
@@ -805,16 +845,11 @@ impl Scenario {
 
     /// The initial state: eta and nu from `initial`, shaft speeds as given.
     pub fn initial_state(&self) -> State {
-        let e = &self.initial.eta;
         let n = &self.initial.nu;
-        let eta = Vector6::new(
-            e.north_m,
-            e.east_m,
-            e.down_m,
-            e.roll_deg.to_radians(),
-            e.pitch_deg.to_radians(),
-            e.yaw_deg.to_radians(),
-        );
+        let eta = self
+            .initial
+            .equilibrium_eta
+            .unwrap_or_else(|| self.initial.eta_si());
         let nu = Vector6::new(
             n.u_mps,
             n.v_mps,

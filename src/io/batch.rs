@@ -1,7 +1,7 @@
 //! Headless batch runs to CSV, `.npy` and MCAP.
 //!
 //! ```text
-//! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out FILE] [--format csv|npy|mcap] [--every N]
+//! vessel-sim batch SCENARIO.yaml [--duration SECONDS] [--out FILE] [--format csv|npy|mcap] [--every N] [--columns LIST]
 //! ```
 //! Runs the scenario headless, as fast as the CPU allows, for `--duration` seconds (else
 //! the scenario's `simulation.duration_s`), with the commands of its `commands:` section
@@ -10,6 +10,10 @@
 //! `.mcap`), else CSV. SCENARIO may be `default` for the embedded default scenario.
 //! `--every N` writes every N-th physics step of the table (default 1; the first and last
 //! rows are always written). The physics step is 1 / (simulation.rate_hz * simulation.substeps).
+//! `--columns LIST` writes only these columns of the table (comma-separated names, globs
+//! such as `*_thrust` or `wind_*`, the groups `eta`, `nu`, `actuators`; `t` always, first;
+//! the table's order; see `columns::select`); without it, every column. MCAP is topics, not
+//! columns: `--columns` with MCAP is refused.
 //!
 //! The table (CSV, or `.npy`: a NumPy structured array with one float64 field per
 //! column, named and ordered as the CSV header, flags as 0.0 / 1.0; see
@@ -68,10 +72,12 @@ pub struct BatchArgs {
     pub every: usize,
     /// `--format`; None: by `out`'s extension, else CSV.
     pub format: Option<Format>,
+    /// `--columns`: the table's columns to write (None: all).
+    pub columns: Option<String>,
 }
 
 pub const USAGE: &str =
-    "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv|FILE.npy|FILE.mcap] [--format csv|npy|mcap] [--every N]";
+    "usage: vessel-sim batch SCENARIO.yaml|default [--duration SECONDS] [--out FILE.csv|FILE.npy|FILE.mcap] [--format csv|npy|mcap] [--every N] [--columns NAME,GLOB,...]";
 
 impl BatchArgs {
     /// Parse the arguments after `batch` (a leading `batch` is skipped).
@@ -85,6 +91,7 @@ impl BatchArgs {
         let mut out = None;
         let mut every = 1usize;
         let mut format = None;
+        let mut columns = None;
         while let Some(a) = it.next() {
             let mut value = |name: &str| {
                 it.next()
@@ -116,6 +123,7 @@ impl BatchArgs {
                         format!("--format: expected one of {}, got `{v}`", Format::NAMES)
                     })?);
                 }
+                "--columns" => columns = Some(value("--columns")?),
                 "-h" | "--help" => return Err(USAGE.to_string()),
                 s if s.starts_with("--") => return Err(format!("unknown option `{s}`\n{USAGE}")),
                 s => {
@@ -132,6 +140,7 @@ impl BatchArgs {
             out,
             every,
             format,
+            columns,
         })
     }
 
@@ -147,6 +156,12 @@ impl BatchArgs {
 pub fn main(args: &[String]) -> Result<(), String> {
     let a = BatchArgs::parse(args)?;
     if crate::io::fleet_batch::is_fleet(&a.scenario) {
+        if a.columns.is_some() {
+            return Err(
+                "--columns: not for a fleet scenario (its tables are written whole, one per vessel)"
+                    .into(),
+            );
+        }
         return crate::io::fleet_batch::main(&a);
     }
     let scenario = if a.scenario == "default" && !Path::new("default").exists() {
@@ -165,6 +180,13 @@ pub fn main(args: &[String]) -> Result<(), String> {
             )
         })?;
     let format = a.resolved_format();
+    if a.columns.is_some() && format == Format::Mcap {
+        return Err(
+            "--columns chooses the table's columns (CSV, .npy); an MCAP bag holds the node's topics, not columns: drop --columns, or write .csv or .npy"
+                .into(),
+        );
+    }
+    let column_list = a.columns.as_deref();
     // The bag's metadata names its file.
     let file_name = a
         .out
@@ -174,8 +196,24 @@ pub fn main(args: &[String]) -> Result<(), String> {
         .unwrap_or_else(|| "stdout.mcap".into());
     let write = |w: &mut dyn Write| -> Result<(), String> {
         match format {
-            Format::Csv => run_table(&scenario, duration, a.every, TableFormat::Csv, w).map(|_| ()),
-            Format::Npy => run_table(&scenario, duration, a.every, TableFormat::Npy, w).map(|_| ()),
+            Format::Csv => run_table_columns(
+                &scenario,
+                duration,
+                a.every,
+                TableFormat::Csv,
+                column_list,
+                w,
+            )
+            .map(|_| ()),
+            Format::Npy => run_table_columns(
+                &scenario,
+                duration,
+                a.every,
+                TableFormat::Npy,
+                column_list,
+                w,
+            )
+            .map(|_| ()),
             Format::Mcap => write_bag(&scenario, duration, &file_name, w),
         }
     };
@@ -239,18 +277,35 @@ pub fn run_table<W: Write + ?Sized>(
     format: TableFormat,
     out: &mut W,
 ) -> Result<u64, String> {
+    run_table_columns(scenario, duration_s, every, format, None, out)
+}
+
+/// `run_table` writing only the columns the list `columns` names (`columns::select`; an
+/// unknown name is an error before the run), or all of them.
+pub fn run_table_columns<W: Write + ?Sized>(
+    scenario: &Scenario,
+    duration_s: f64,
+    every: usize,
+    format: TableFormat,
+    column_list: Option<&str>,
+    out: &mut W,
+) -> Result<u64, String> {
     let mut sim = scenario.build_simulator().map_err(|e| e.to_string())?;
     let mut sensors = scenario.build_sensor_suite();
     let mut timeline = Timeline::new(scenario);
     let mut commands = scenario.initial_commands();
     let mut environment = scenario.environment.clone();
     let names = columns::names(&sim, &sensors);
+    let select = column_list
+        .map(|list| columns::select(&names, list).map_err(|e| format!("--columns: {e}")))
+        .transpose()?;
     let steps = steps_for(duration_s, sim.step_s());
     let every = every.max(1) as u64;
-    output::write_table(
+    output::write_table_of(
         &mut &mut *out,
         format,
         &names,
+        select.as_deref(),
         rows_for(steps, every),
         |rows: &mut Rows| {
             sensors.sample_state(sim.state(), &EnvironmentSample::default());

@@ -56,6 +56,9 @@ const BLOCK_BYTES: usize = 256 * 1024;
 /// The table on its way out: `push` appends one row in place.
 pub struct Rows<'a> {
     ncols: usize,
+    /// The columns kept (`--columns`) and the full row they are taken from; None: all.
+    select: Option<(&'a [usize], Vec<f64>)>,
+    full_ncols: usize,
     format: TableFormat,
     block: Vec<f64>,
     block_len: usize,
@@ -68,14 +71,27 @@ impl Rows<'_> {
     /// Appends one row: `fill` pushes exactly the table's columns onto the vector.
     #[inline]
     pub fn push(&mut self, fill: impl FnOnce(&mut Vec<f64>)) -> Result<(), String> {
-        let before = self.block.len();
-        fill(&mut self.block);
-        if self.block.len() - before != self.ncols {
-            return Err(format!(
-                "a row of {} values for {} columns",
-                self.block.len() - before,
-                self.ncols
-            ));
+        if let Some((keep, full)) = &mut self.select {
+            full.clear();
+            fill(full);
+            if full.len() != self.full_ncols {
+                return Err(format!(
+                    "a row of {} values for {} columns",
+                    full.len(),
+                    self.full_ncols
+                ));
+            }
+            self.block.extend(keep.iter().map(|&i| full[i]));
+        } else {
+            let before = self.block.len();
+            fill(&mut self.block);
+            if self.block.len() - before != self.ncols {
+                return Err(format!(
+                    "a row of {} values for {} columns",
+                    self.block.len() - before,
+                    self.ncols
+                ));
+            }
         }
         self.written += 1;
         if self.block.len() >= self.block_len {
@@ -107,6 +123,28 @@ pub fn write_table<T>(
     rows: u64,
     produce: impl FnOnce(&mut Rows) -> Result<T, String>,
 ) -> Result<T, String> {
+    write_table_of(out, format, names, None, rows, produce)
+}
+
+/// `write_table` of the columns `select` keeps of `names` (indices in `names`, as
+/// `columns::select` gives them); `produce` still pushes every column of `names`.
+pub fn write_table_of<T>(
+    out: &mut dyn Write,
+    format: TableFormat,
+    names: &[String],
+    select: Option<&[usize]>,
+    rows: u64,
+    produce: impl FnOnce(&mut Rows) -> Result<T, String>,
+) -> Result<T, String> {
+    let full_ncols = names.len();
+    let kept: Vec<String>;
+    let names = match select {
+        Some(keep) => {
+            kept = keep.iter().map(|&i| names[i].clone()).collect();
+            &kept[..]
+        }
+        None => names,
+    };
     let ncols = names.len();
     let block_len = (BLOCK_BYTES / 8 / ncols.max(1)).max(1) * ncols;
     let mut head = Vec::new();
@@ -117,6 +155,8 @@ pub fn write_table<T>(
     out.write_all(&head).map_err(|e| format!("writing: {e}"))?;
     let mut r = Rows {
         ncols,
+        select: select.map(|keep| (keep, Vec::with_capacity(full_ncols))),
+        full_ncols,
         format,
         block: Vec::with_capacity(block_len + ncols),
         block_len,

@@ -214,9 +214,20 @@ pub struct TableSink<W: Write> {
     written: u64,
     row: Vec<f64>,
     bytes: Vec<u8>,
+    /// The sweep's `columns:` list, and the indices it keeps once the header is read.
+    columns: Option<String>,
+    keep: Option<Vec<usize>>,
+    kept: Vec<f64>,
 }
 
 impl<W: Write> TableSink<W> {
+    /// Writes only the columns `list` keeps (`columns::select`); the metrics still see
+    /// every column.
+    pub fn with_columns(mut self, list: Option<&str>) -> Self {
+        self.columns = list.map(str::to_string);
+        self
+    }
+
     pub fn new(out: Option<(W, TableOut)>, every: usize, specs: &[MetricSpec]) -> Self {
         Self {
             out,
@@ -231,6 +242,9 @@ impl<W: Write> TableSink<W> {
             written: 0,
             row: Vec::new(),
             bytes: Vec::new(),
+            columns: None,
+            keep: None,
+            kept: Vec::new(),
         }
     }
 
@@ -258,6 +272,16 @@ impl<W: Write> TableSink<W> {
         self.rows_in = rows;
         self.row = vec![0.0; self.ncols];
         self.metrics = Some(Metrics::new(&self.specs, &names).map_err(invalid)?);
+        if let Some(list) = &self.columns {
+            let keep = crate::io::output::columns::select(&names, list)
+                .map_err(|e| invalid(format!("columns: {e}")))?;
+            self.kept = Vec::with_capacity(keep.len());
+            self.keep = Some(keep);
+        }
+        let names: Vec<String> = match &self.keep {
+            Some(keep) => keep.iter().map(|&i| names[i].clone()).collect(),
+            None => names,
+        };
         if let Some((out, format)) = &mut self.out {
             // t = 0, every `every`-th step, the last.
             let steps = rows.saturating_sub(1);
@@ -285,13 +309,26 @@ impl<W: Write> TableSink<W> {
         if let Some((out, format)) = &mut self.out {
             if self.rows.is_multiple_of(self.every) || last {
                 self.written += 1;
-                match format {
-                    TableOut::Csv => {
-                        csv::push_rows(&mut self.bytes, &self.row, self.ncols);
-                        out.write_all(&self.bytes)?;
-                        self.bytes.clear();
+                if let Some(keep) = &self.keep {
+                    self.kept.clear();
+                    self.kept.extend(keep.iter().map(|&i| self.row[i]));
+                    match format {
+                        TableOut::Csv => csv::push_rows(&mut self.bytes, &self.kept, keep.len()),
+                        TableOut::Npy => self
+                            .bytes
+                            .extend(self.kept.iter().flat_map(|v| v.to_le_bytes())),
                     }
-                    TableOut::Npy => out.write_all(record)?,
+                    out.write_all(&self.bytes)?;
+                    self.bytes.clear();
+                } else {
+                    match format {
+                        TableOut::Csv => {
+                            csv::push_rows(&mut self.bytes, &self.row, self.ncols);
+                            out.write_all(&self.bytes)?;
+                            self.bytes.clear();
+                        }
+                        TableOut::Npy => out.write_all(record)?,
+                    }
                 }
             }
         }

@@ -173,7 +173,8 @@ pub fn run_open_loop(sweep: &Sweep, plan: &RunPlan, dir: &Path) -> Outcome {
             }
         }
     };
-    let mut sink = TableSink::new(out, sweep.every, &sweep.metrics);
+    let mut sink =
+        TableSink::new(out, sweep.every, &sweep.metrics).with_columns(sweep.columns.as_deref());
     if let Err(e) = crate::io::batch::run_table(&scenario, duration, 1, TableFormat::Npy, &mut sink)
     {
         return fail(e);

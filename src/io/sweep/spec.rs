@@ -7,6 +7,7 @@
 //! duration_s: 60                  # else the scenario's simulation.duration_s
 //! every: 10                       # write every N-th row of a run (metrics see every row)
 //! format: csv                     # a run's table: csv | npy | none (open loop)
+//! columns: [eta, nu, "*_thrust"]  # a run's table's columns (names, globs, groups; t first)
 //! bag: false                      # also a rosbag2 MCAP file per run (run-ID.mcap)
 //! seeds: 20                       # simulation.seed 1..=20; or a list [3, 7], or "1..=20"
 //! set:                            # the same change in every run
@@ -198,6 +199,8 @@ pub struct Sweep {
     pub every: usize,
     /// A run's table in the output folder (open loop); None: none written.
     pub format: Option<TableOut>,
+    /// `columns:`, comma-joined: the columns of a run's table (`columns::select`); None: all.
+    pub columns: Option<String>,
     /// A rosbag2 MCAP file per run: open loop by `vessel-sim batch --out x.mcap`'s recorder,
     /// closed loop by the node's `--record`.
     pub bag: bool,
@@ -252,12 +255,13 @@ pub fn locate(text: &str, keys: &[&str]) -> Option<usize> {
     found
 }
 
-const TOP_KEYS: [&str; 12] = [
+const TOP_KEYS: [&str; 13] = [
     "scenario",
     "seed",
     "duration_s",
     "every",
     "format",
+    "columns",
     "bag",
     "seeds",
     "set",
@@ -382,6 +386,28 @@ impl Sweep {
                 return Err(err(
                     &["format"],
                     format!("expected csv, npy or none, got {}", cell(v)),
+                ))
+            }
+        };
+        let table_columns = match get("columns") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(s)) => Some(s.clone()),
+            Some(Value::Sequence(items)) if !items.is_empty() => {
+                let names: Option<Vec<&str>> = items.iter().map(Value::as_str).collect();
+                Some(names.map(|n| n.join(",")).ok_or_else(|| {
+                    err(
+                        &["columns"],
+                        "expected a list of column names or globs (strings)".into(),
+                    )
+                })?)
+            }
+            Some(v) => {
+                return Err(err(
+                    &["columns"],
+                    format!(
+                        "expected a list of column names or globs, or one comma-separated string, got {}",
+                        cell(v)
+                    ),
                 ))
             }
         };
@@ -542,6 +568,7 @@ impl Sweep {
             duration_s,
             every,
             format,
+            columns: table_columns,
             bag,
             set,
             axes,
@@ -623,6 +650,15 @@ impl Sweep {
         let sensors = scenario.build_sensor_suite();
         let header = crate::io::batch::header_with_sensors(&sim, &sensors);
         let columns: Vec<String> = header.trim_end().split(',').map(str::to_string).collect();
+        if let Some(list) = &self.columns {
+            if self.closed_loop.is_some() {
+                return Err(err(
+                    &["columns"],
+                    "applies to open-loop runs' tables; a closed loop's table is the node's --csv, whole".into(),
+                ));
+            }
+            crate::io::output::columns::select(&columns, list).map_err(|e| err(&["columns"], e))?;
+        }
         super::metrics::compile(&self.metrics, &columns).map_err(|(i, m)| {
             err(
                 &["metrics", &self.metrics[i].name],

@@ -163,6 +163,81 @@ impl Vessel {
         self.restoring.load_lhs(eta, rot) - self.extra_weights.load(rot)
     }
 
+    /// The attitude and draft at which the restoring model balances, from `eta`: heave,
+    /// roll and pitch of a surface vessel (g(eta) of G eta and the extra weights = 0 in Z, K
+    /// and M), roll and pitch of an underwater vehicle (weight and buoyancy do not depend on
+    /// depth: its depth stays as given), nothing without restoring. North, east and yaw stay
+    /// as given. Newton's method on a central-difference Jacobian; `eta` itself when it
+    /// already balances (to 1e-12 of the restoring stiffness).
+    pub fn equilibrium(&self, eta: &Vector6) -> Result<Vector6, String> {
+        let free: &[usize] = match self.restoring {
+            Restoring::None => return Ok(*eta),
+            Restoring::Surface { .. } => &[2, 3, 4],
+            Restoring::Underwater { .. } => &[3, 4],
+        };
+        let residual = |x: &Vector6| -> Vec<f64> {
+            let rot = super::kinematics::rotation_zyx(x[3], x[4], x[5]);
+            let g = self.restoring_lhs(x, &rot);
+            free.iter().map(|&i| g[i]).collect()
+        };
+        let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let n = free.len();
+        let jacobian = |x: &Vector6| {
+            let mut j = nalgebra::DMatrix::<f64>::zeros(n, n);
+            for (c, &k) in free.iter().enumerate() {
+                // 1 mm / 1 mrad: g is linear in heave and smooth (sines, cosines) in angle.
+                let d = 1e-3;
+                let (mut a, mut b) = (*x, *x);
+                a[k] += d;
+                b[k] -= d;
+                let (ra, rb) = (residual(&a), residual(&b));
+                for r in 0..n {
+                    j[(r, c)] = (ra[r] - rb[r]) / (2.0 * d);
+                }
+            }
+            j
+        };
+        // The stiffness scale: the largest diagonal term (N/m or N m/rad) at eta.
+        let j0 = jacobian(eta);
+        let stiffness = (0..n).map(|i| j0[(i, i)].abs()).fold(0.0, f64::max);
+        let tol = 1e-12 * stiffness.max(1.0);
+        let mut x = *eta;
+        let mut r = residual(&x);
+        for _ in 0..50 {
+            if norm(&r) <= tol {
+                return Ok(x);
+            }
+            let step = jacobian(&x)
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(&r))
+                .ok_or_else(|| {
+                    "the restoring model has no single equilibrium here (its Jacobian in heave, roll and pitch is singular)".to_string()
+                })?;
+            // Damped: halve the step until the imbalance shrinks.
+            let mut scale = 1.0;
+            loop {
+                let mut y = x;
+                for (c, &k) in free.iter().enumerate() {
+                    y[k] -= scale * step[c];
+                }
+                let ry = residual(&y);
+                if norm(&ry) < norm(&r) || scale < 1e-6 {
+                    x = y;
+                    r = ry;
+                    break;
+                }
+                scale *= 0.5;
+            }
+        }
+        if norm(&r) <= 1e-9 * stiffness.max(1.0) {
+            return Ok(x);
+        }
+        Err(format!(
+            "no equilibrium found: the restoring load is still {:.3e} after 50 Newton steps",
+            norm(&r)
+        ))
+    }
+
     /// nu_dot from eq. (32). `nu_c` is the current in BODY [u_c, v_c, w_c, 0, 0, 0] and
     /// `nu_c_dot` its BODY time derivative (-S(nu2) v_c^b for a current constant in NED);
     /// `rot` is R(Theta) of eta's attitude; `tau` all other loads (thrust, wind, waves).

@@ -20,6 +20,7 @@ sensors:                        # the Otter's IMU, GNSS and compass; the IMU at 
   - {name: imu, rate_hz: 50}
 
 initial:
+  at_equilibrium: true          # draft and trim where the restoring model balances
   eta: {north_m: 0.0, east_m: 0.0, down_m: 0.0, roll_deg: 0.0, pitch_deg: 0.0, yaw_deg: 0.0}
   nu: {u_mps: 0.0, v_mps: 0.0, w_mps: 0.0, p_deg_s: 0.0, q_deg_s: 0.0, r_deg_s: 0.0}
 

@@ -43,6 +43,7 @@ vessels:
     vessel: otter_consistent
     lockstep: true
     initial:
+      at_equilibrium: true      # draft and trim where the restoring model balances
       eta: {north_m: 0.0, east_m: -150.0, yaw_deg: 90.0}
     commands:
       thruster_speed: {port: 90, starboard: 90}
@@ -50,6 +51,7 @@ vessels:
     vessel: otter_consistent
     lockstep: true
     initial:
+      at_equilibrium: true
       eta: {north_m: -150.0, east_m: 0.0, yaw_deg: 0.0}
     commands:
       thruster_speed: {port: 90, starboard: 90}
@@ -57,6 +59,7 @@ vessels:
     vessel: remus100
     namespace: /auv/remus
     initial:
+      at_equilibrium: true
       eta: {north_m: -100.0, east_m: -100.0, down_m: 10.0, yaw_deg: 45.0}
     commands:
       thruster_speed: {propeller: 159.7}

@@ -12,6 +12,7 @@ simulation:
 vessel: otter
 
 initial:
+  at_equilibrium: true   # PVS's payload load: ~4 cm deeper and trimmed by the bow, found from g(eta)
   eta: {north_m: 0.0, east_m: 0.0, down_m: 0.0, roll_deg: 0.0, pitch_deg: 0.0, yaw_deg: 0.0}
   nu: {u_mps: 0.0, v_mps: 0.0, w_mps: 0.0, p_deg_s: 0.0, q_deg_s: 0.0, r_deg_s: 0.0}
 

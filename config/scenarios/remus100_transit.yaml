@@ -7,6 +7,7 @@ simulation:
   duration_s: 120
 vessel: remus100
 initial:
+  at_equilibrium: true
   eta: {down_m: 10.0}
 commands:
   thruster_speed: {propeller: 159.7}

@@ -7,6 +7,7 @@ simulation:
 ros:
   publish_rate_hz: 10    # must divide simulation.rate_hz
 vessel: supply
+initial: {at_equilibrium: true}
 commands:
   thruster_speed: {main_port: 8.0, main_starboard: 8.0}    # rad/s
 timeline:

@@ -14,11 +14,13 @@ ros:
   namespace: /otter
   publish_rate_hz: 20        # the controller's rate: it answers every published tick
 vessel: otter_consistent            # starts at rest at the origin, heading North
+initial: {at_equilibrium: true}     # draft and trim where the restoring model balances
 # Where NED (0, 0, 0) lies and the earth's field there (Trondheimsfjorden, WMM): the compass
 # reads magnetic North, so a controller on the sensors needs the declination (3.9 deg East).
 origin: {lat_deg: 63.44, lon_deg: 10.40, height_m: 0.0}
 magnetic_field: {intensity_nt: 51600.0, declination_deg: 3.9, inclination_deg: 74.6}
 environment:
+  ramp_s: 10.0               # the sea, wind and current build up over the first 10 s
   waves:
     spectrum: jonswap
     hs_m: 1.25               # "moderate" (WMO sea state 4 starts at 1.25 m)

@@ -20,6 +20,7 @@ ros:
   publish_rate_hz: 20        # the controllers' rate: they answer every published tick
   markers_rate_hz: 0
 environment:
+  ramp_s: 10.0               # the sea, wind and current build up over the first 10 s
   waves:
     spectrum: jonswap
     hs_m: 1.0
@@ -37,9 +38,11 @@ vessels:
     vessel: otter_consistent
     lockstep: true
     initial:
+      at_equilibrium: true   # draft and trim where the restoring model balances
       eta: {north_m: 0.0, east_m: -60.0, yaw_deg: 90.0}
   - name: bravo              # stand-on: from the south, heading north
     vessel: otter_consistent
     lockstep: true
     initial:
+      at_equilibrium: true
       eta: {north_m: -60.0, east_m: 0.0, yaw_deg: 0.0}

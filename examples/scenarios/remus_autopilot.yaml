@@ -15,11 +15,14 @@ ros:
   publish_rate_hz: 20        # the controller's rate: it answers every published tick
 vessel: remus100
 initial:
+  at_equilibrium: true       # roll and pitch where weight and buoyancy balance
   eta: {down_m: 10.0}
   nu: {u_mps: 2.4}
+  thruster_speed: {propeller: 159.7}   # already turning at the commanded speed
 commands:
   thruster_speed: {propeller: 159.7}   # rad/s = 1525 rpm: about 2.5 m/s
 environment:
+  ramp_s: 10.0               # the current builds up over the first 10 s
   current:
     speed_mps: 0.2
     direction_to_deg: 200.0

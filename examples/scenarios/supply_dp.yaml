@@ -13,7 +13,9 @@ ros:
   namespace: /supply
   publish_rate_hz: 5
 vessel: supply               # starts at rest on the setpoint (the origin), heading North
+initial: {at_equilibrium: true}   # draft and trim where the restoring model balances
 environment:
+  ramp_s: 10.0               # the sea, wind and current build up over the first 10 s
   waves:
     spectrum: jonswap
     hs_m: 2.5

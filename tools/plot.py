@@ -10,7 +10,9 @@ clockwise from North, whatever frames the simulator published in):
   heading_speed.png    heading and speed against their setpoints, heading error
   environment.png      each environment wrench (wind, waves, drift, current): X, Y, N
   thrusters.png        thruster commands (per-thruster topics or the array), cmd_wrench, and
-                       fin deflections (CSV) or commands (fins/<name>/cmd) when the craft has fins
+                       fin deflections (CSV) or commands (fins/<name>/cmd) when the craft has fins;
+                       a panel with nothing to show says so (`vessel-sim run --record` bags hold
+                       the commands the node received; `batch --out x.mcap` bags hold none)
 Bags are read with `rosbags` (any ROS 2 distro's type store; default Jazzy). Odometry in ENU/FLU
 (REP 103, the default) is turned into NED/FRD; frame ids ending in `_ned`/`_frd` are taken as is.
 Messages without a header (thruster commands, cmd_wrench) are put on the simulation time axis
@@ -272,6 +274,11 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
     axes[0].set_ylabel("thruster (rad/s)")
     if cmd_names or csv_names:
         axes[0].legend(loc="best")
+    else:
+        # Say so rather than leave the panel blank: a bag of what the node publishes alone
+        # (`vessel-sim batch --out x.mcap`, a recorder that missed the controller) has none.
+        axes[0].text(0.5, 0.5, "no thruster commands in this recording", transform=axes[0].transAxes,
+                     ha="center", va="center", color="0.4")
     if "cmd_wrench_t" in run:
         tw = run["cmd_wrench_t"]
         axes[1].plot(*_gapped(tw, run["cmd_wrench_X"]), lw=0.9, label="cmd X (N)")
@@ -285,6 +292,9 @@ def make_figures(run: dict[str, np.ndarray], heading_setpoint_deg=None, speed_se
             axes[1].plot(*_gapped(tt, run[f"thrust_{dof}"] * scale), lw=0.8, ls="--", color=color, label=name)
     if axes[1].lines:
         axes[1].legend(loc="best", ncol=2, fontsize="small")
+    else:
+        axes[1].text(0.5, 0.5, "no wrench commands or delivered thrust in this recording",
+                     transform=axes[1].transAxes, ha="center", va="center", color="0.4")
     axes[1].set_ylabel("tau, body FRD")
     for ax in axes:
         ax.grid(True, alpha=0.4)

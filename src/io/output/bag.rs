@@ -22,6 +22,16 @@ const MSG: &[(&str, &str)] = &[
     ("builtin_interfaces/Time", "int32 sec\nuint32 nanosec"),
     ("std_msgs/Header", "builtin_interfaces/Time stamp\nstring frame_id"),
     ("std_msgs/String", "string data"),
+    ("std_msgs/Float64", "float64 data"),
+    ("std_msgs/MultiArrayDimension", "string label\nuint32 size\nuint32 stride"),
+    (
+        "std_msgs/MultiArrayLayout",
+        "std_msgs/MultiArrayDimension[] dim\nuint32 data_offset",
+    ),
+    (
+        "std_msgs/Float64MultiArray",
+        "std_msgs/MultiArrayLayout layout\nfloat64[] data",
+    ),
     ("rosgraph_msgs/Clock", "builtin_interfaces/Time clock"),
     ("geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z"),
     ("geometry_msgs/Point", "float64 x\nfloat64 y\nfloat64 z"),

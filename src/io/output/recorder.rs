@@ -2,7 +2,11 @@
 //! /clock, each craft's state topics, one /tf for all craft, /tf_static, and the sensor
 //! messages, built by the node's own code (`ros::tick_messages`, `ros::sensors::messages`)
 //! and composed as its publisher thread composes them. `vessel-sim batch --out x.mcap`
-//! drives it with the node's tick loop; the node can record its own publications.
+//! drives it with the node's tick loop; the node can record its own publications
+//! (`vessel-sim run --record`), and then also the commands it receives, as
+//! `ros2 bag record -a` beside it would: each command topic it subscribes, every sample
+//! that decoded (valid or not: as received), in its own message type, logged at its
+//! receive time on the simulation clock.
 
 use std::io::Write;
 
@@ -38,10 +42,44 @@ pub struct CraftTopics {
     pub sensors: Vec<SensorTopics>,
 }
 
+/// A command sample the node received: its topic (absolute), type (`package/msg/Name`),
+/// CDR bytes (as `bag::cdr` writes them) and receive time (ns of simulation time since the
+/// run's start, the inbox's clock).
+#[derive(Clone, Debug)]
+pub struct ReceivedCommand {
+    pub topic: String,
+    pub type_name: String,
+    pub data: Vec<u8>,
+    pub received_ns: i64,
+}
+
+type Tap = (
+    std::sync::Mutex<std::sync::mpsc::Sender<ReceivedCommand>>,
+    std::sync::Mutex<Option<std::sync::mpsc::Receiver<ReceivedCommand>>>,
+);
+
+/// The node's received commands on their way to its recorder (one node per process).
+static COMMAND_TAP: std::sync::OnceLock<Tap> = std::sync::OnceLock::new();
+
+/// Where a subscription hands each command it receives, when the node records (`--record`);
+/// None otherwise (nothing is copied).
+pub fn command_tap() -> Option<std::sync::mpsc::Sender<ReceivedCommand>> {
+    NODE_RECORDING.get()?;
+    let (tx, _) = COMMAND_TAP.get_or_init(|| {
+        let (tx, rx) = std::sync::mpsc::channel();
+        (std::sync::Mutex::new(tx), std::sync::Mutex::new(Some(rx)))
+    });
+    Some(tx.lock().unwrap().clone())
+}
+
 /// The node's publications going into a bag.
 pub struct Recorder<W: Write> {
     bag: BagWriter<W>,
     crafts: Vec<CraftTopics>,
+    /// The commands the node received (`command_tap`), if it records them.
+    commands: Option<std::sync::mpsc::Receiver<ReceivedCommand>>,
+    /// The stamp of tick 0 (the recorded /tf_static's), ns: receive times are from there.
+    epoch_ns: i64,
 }
 
 impl<W: Write> Recorder<W> {
@@ -53,7 +91,32 @@ impl<W: Write> Recorder<W> {
         Ok(Self {
             bag: BagWriter::new(out, file_name)?,
             crafts,
+            commands: None,
+            epoch_ns: 0,
         })
+    }
+
+    /// Records the commands `commands` delivers too (`record_commands`).
+    pub fn with_commands(mut self, commands: std::sync::mpsc::Receiver<ReceivedCommand>) -> Self {
+        self.commands = Some(commands);
+        self
+    }
+
+    /// Writes the commands received since the last call, at their receive times.
+    pub fn record_commands(&mut self) -> Result<(), String> {
+        let Some(rx) = &self.commands else {
+            return Ok(());
+        };
+        while let Ok(c) = rx.try_recv() {
+            self.bag.write_raw(
+                &c.topic,
+                &c.type_name,
+                Qos::Default,
+                self.epoch_ns + c.received_ns,
+                &c.data,
+            )?;
+        }
+        Ok(())
     }
 
     /// A node-wide topic (/clock, /tf, /tf_static) after the node's remaps.
@@ -63,6 +126,7 @@ impl<W: Write> Recorder<W> {
 
     /// /tf_static: the world's companion once, then every craft's static frames.
     pub fn record_static(&mut self, stamp: Time) -> Result<(), String> {
+        self.epoch_ns = stamp.to_nanos();
         if !self.crafts[0].messages.publish_tf {
             return Ok(());
         }
@@ -150,8 +214,9 @@ impl<W: Write> Recorder<W> {
         Ok(())
     }
 
-    /// Writes the bag's index and footer; returns the output.
-    pub fn finish(self) -> Result<W, String> {
+    /// Writes the commands still queued, the bag's index and footer; returns the output.
+    pub fn finish(mut self) -> Result<W, String> {
+        self.record_commands()?;
         self.bag.finish()
     }
 }
@@ -271,6 +336,15 @@ pub fn node_recorder(
                 &name,
                 crafts.collect(),
             )
+        })
+        .map(|r| {
+            let rx = COMMAND_TAP
+                .get()
+                .and_then(|(_, rx)| rx.lock().unwrap().take());
+            match rx {
+                Some(rx) => r.with_commands(rx),
+                None => r,
+            }
         });
     match opened {
         Ok(r) => Some(r),

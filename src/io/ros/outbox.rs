@@ -70,6 +70,10 @@ impl Outbox {
             }
         };
         while let Ok(m) = rx.recv() {
+            // The commands received since the last message, before what this one brings.
+            if let Some(b) = &mut bag {
+                record(b.record_commands(), &mut bag);
+            }
             match m {
                 OutMsg::Static(stamp) => {
                     self.publish_static(stamp);

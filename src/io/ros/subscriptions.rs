@@ -1,7 +1,8 @@
 //! Commands in: one craft's command topics (`cmd_wrench`, `cmd_wrench_stamped`,
 //! `thrusters/...`, `fins/...`), each read by a task of its own that checks a sample
 //! (finite, the right length), and offers it to the craft's inbox, where the loop reads
-//! the newest per input at each tick.
+//! the newest per input at each tick. When the node records (`--record`), each task first
+//! hands a copy of the sample, as received, to the recorder.
 
 use futures::{pin_mut, StreamExt};
 use ros2_client::{Node, QosProfile};
@@ -42,25 +43,38 @@ pub fn subscribe_commands(
         .filter(|(_, t)| t.azimuth)
         .map(|(i, _)| i)
         .collect();
+    let tap = crate::io::output::recorder::command_tap();
     macro_rules! subscribe {
         ($ty:ty, $name:expr, |$m:ident| $body:expr) => {{
+            let absolute = names.resolve(AsRef::<str>::as_ref(&$name));
             let t = node
-                .create_topic(
-                    &topic_name(&names.resolve(AsRef::<str>::as_ref(&$name)))?,
-                    <$ty>::type_name(),
-                    sub_qos,
-                )
+                .create_topic(&topic_name(&absolute)?, <$ty>::type_name(), sub_qos)
                 .map_err(|e| format!("topic {}: {e:?}", $name))?;
             let sub = node
                 .create_subscription::<$ty>(&t, None)
                 .map_err(|e| format!("subscription {}: {e:?}", $name))?;
             let shared = shared.clone();
+            let tap = tap.clone();
+            let type_name = format!("{}/msg/{}", <$ty>::PACKAGE, <$ty>::NAME);
             runtime.spawn(async move {
                 let stream = sub.async_stream();
                 pin_mut!(stream);
                 while let Some(r) = stream.next().await {
                     match r {
                         Ok(($m, _info)) => {
+                            if let Some(tap) = &tap {
+                                if let Ok(data) = crate::io::output::bag::cdr(&$m) {
+                                    let _ =
+                                        tap.send(crate::io::output::recorder::ReceivedCommand {
+                                            topic: absolute.clone(),
+                                            type_name: type_name.clone(),
+                                            data,
+                                            received_ns: shared
+                                                .sim_now_ns
+                                                .load(std::sync::atomic::Ordering::Acquire),
+                                        });
+                                }
+                            }
                             let (valid, stamp, apply): (
                                 commands::Verdict,
                                 Option<i64>,

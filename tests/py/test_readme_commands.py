@@ -478,7 +478,17 @@ def handle_pip(session, cmd):
             assert re.search(rf"{pkg} is\s+not on PyPI", readme), f"{pkg}: neither installed nor said to be missing"
 
 
+def handle_help(session, cmd):
+    argv = cmd.chain[0]
+    out = run(session, argv)
+    assert out.returncode == 0, f"{cmd}: exit {out.returncode}\n{out.stderr}"
+    assert "\nUsage: vessel-sim" in out.stdout, f"{cmd}: no usage line in\n{out.stdout[:300]}"
+    for command in ("run", "check", "batch", "sweep", "vessel"):
+        assert command in out.stdout, f"{cmd}: the help does not name '{command}'"
+
+
 HANDLERS = [
+    (lambda a: a == ["target/release/vessel-sim", "--help"], handle_help),
     (lambda a: a[:3] == ["cargo", "run", "--release"], handle_node),
     (lambda a: a == ["cargo", "build", "--release"], handle_build),
     (lambda a: a == ["bash", "tests/run_all.sh"], handle_suite),

@@ -44,6 +44,8 @@ fuzz_target!(|data: &[u8]| {
         tau_max: Vector6::new(800.0, 800.0, 800.0, 1700.0, 1700.0, 1700.0),
         speed_range: vec![(-101.7, 103.9), (-101.7, 103.9), (0.0, 60.0)],
         fin_max_rad: vec![0.26, 0.35],
+        thruster_names: vec!["port".into(), "starboard".into(), "bow".into()],
+        fin_names: vec!["rudder".into(), "plane".into()],
     };
     shared.set_limits(limits.clone());
     // The high bit picks the ROS (ENU/FLU) or the NED/FRD convention.

@@ -20,8 +20,9 @@ LOADS = ("wind", "waves", "drift", "current", "environment")
 OTTER_SEA = """wind: {speed_mps: 8.0, direction_from_deg: 45}
 current: {speed_mps: 0.4, direction_to_deg: 90}
 waves: {spectrum: jonswap, hs_m: 1.0, tp_s: 8.0, direction_from_deg: 30, n_frequencies: 100}"""
-# Propellers at different speeds: the Otter moves and turns, so x, y and the heading change.
-OTTER_COMMANDS = "commands:\n  thruster_speed: {port: 70.0, starboard: 55.0}\n"
+# Propellers at different speeds: the Otter moves and turns, so x, y and the heading change
+# (the course-stable Otter turns about 0.4 rad in the 24 s at 70/55 rad/s: 80/40 turns it more).
+OTTER_COMMANDS = "commands:\n  thruster_speed: {port: 80.0, starboard: 40.0}\n"
 
 
 def _collect(sim, text, ns, seconds):
@@ -97,6 +98,7 @@ def test_otter_wave_heave_force_follows_the_elevation_and_loads_add_up(sim):
     # The wind from NE pushes toward SW; the current flows East: both show in their sign in
     # the world frame through the craft's heading.
     yaw = [2 * math.atan2(by["odom"][s].pose.pose.orientation.z, by["odom"][s].pose.pose.orientation.w) for s in stamps]
+    print(f"otter: heading range {max(yaw) - min(yaw):.2f} rad")
     assert max(yaw) - min(yaw) > 0.5, "the craft turned: BODY loads seen from several headings"
 
 

@@ -178,7 +178,11 @@ def check_otter(loop, rate_hz=20.0):
     _completeness(loop, t, rate_hz)
     err = np.array([wrap_deg(math.degrees(heading_ned_rad(o.pose.pose.orientation)) - 60.0) for o in odom])
     u = np.array([o.twist.twist.linear.x for o in odom])
-    assert abs(err[0]) > 50.0  # it really had to turn
+    # It really had to turn: the heading the observer saw before the controller started (in
+    # real time the observer may match the controller's writer late and miss its first
+    # commands, by when the craft has turned part of the way).
+    start = wrap_deg(math.degrees(heading_ned_rad(loop.seen.odom[0].pose.pose.orientation)) - 60.0)
+    assert abs(start) > 50.0, f"heading error {start:.1f} deg before the controller started"
     settled = t >= loop.ex.settled_s
     rms = math.sqrt(np.mean(err[settled] ** 2))
     # tests/py/test_closed_loop_otter_vessels.py's bound for otter_consistent.

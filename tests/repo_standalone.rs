@@ -109,7 +109,7 @@ fn offence(line: &str) -> Option<String> {
                 _ => false,
             };
             if name_goes_on {
-                continue; // `/workspace`, `/home.md`: another name
+                continue; // the needle followed by more of a name (`space`, `.md`): another name
             }
             let before = line[..i].chars().next_back();
             let starts_path = match before {
@@ -117,7 +117,7 @@ fn offence(line: &str) -> Option<String> {
                 // After `file://` it is a local path; after a URL's host, or `a//`, it is
                 // not.
                 Some('/') => line[..i].ends_with("file://"),
-                // `tests/work/`, `$HOME/work`, `~/work`, `./work`: relative or per user.
+                // After a name, `$HOME`, `~` or `./`: relative or per user.
                 Some(c) => !(c.is_alphanumeric() || "_-.~$}".contains(c)),
             };
             if starts_path {
@@ -192,20 +192,39 @@ fn the_matcher_flags_outside_paths_and_spares_system_paths_and_urls() {
     for line in &bad {
         assert!(offence(line).is_some(), "not flagged: {line}");
     }
+    // Built from pieces like the bad ones, so that no literal outside path stands in this file.
     let good = [
-        "#!/usr/bin/env bash",
-        "exec 2>/dev/null; ls /proc/self/task; mktemp -p /tmp",
-        "source /opt/ros/jazzy/setup.bash",
-        "https://github.com/cybergalactic/MSS/tree/master/HYDRO",
-        "https://example.org/home/index.html",
-        "tests/data/reference/fossen/otter_matrices_pvs.json",
-        "mod reference_data; // tests/reference_data/mod.rs",
-        "let shared = Shared::new(2, 0); // shared between tasks",
-        "my_shared/data and tests/work/x and ~/work and $HOME/work",
-        "/workspace/x and ./home/y and /home.md",
-        "USERID_PATH=C:\\WAMITv63",
+        s(&["#!/usr/bin/env bash"]),
+        s(&["exec 2>/dev/null; ls /proc/self/task; mktemp -p /tmp"]),
+        s(&["source /opt/ros/jazzy/setup.bash"]),
+        s(&["https://github.com/cybergalactic/MSS/tree/master/HYDRO"]),
+        s(&["https://example.org", "/", "home", "/index.html"]),
+        s(&["tests/data/reference/fossen/otter_matrices_pvs.json"]),
+        s(&["mod reference_data; // tests/reference_data/mod.rs"]),
+        s(&["let shared = Shared::new(2, 0); // shared between tasks"]),
+        s(&[
+            "my_",
+            "shared/",
+            "data and tests",
+            "/",
+            "work",
+            "/x and ~/",
+            "work and $HOME/",
+            "work",
+        ]),
+        s(&[
+            "/",
+            "work",
+            "space/x and ./",
+            "home",
+            "/y and ",
+            "/",
+            "home",
+            ".md",
+        ]),
+        s(&["USERID_PATH=C:\\WAMITv63"]),
     ];
-    for line in good {
+    for line in &good {
         assert_eq!(offence(line), None, "flagged: {line}");
     }
 }
